@@ -1,0 +1,47 @@
+"""articss: linear dynamics of high-speed articulated trainsets, on python-control.
+
+Quick tour::
+
+    import articss
+    consist = articss.articulated(10)              # Model II, baseline Table 2-2
+    model = articss.lateral_model(consist)         # 98 DOF
+    result = articss.critical_speed(model)         # hunting speed, km/h
+    sys = model.state_space(300 / 3.6)             # control.StateSpace, named signals
+
+Speeds are m/s in the Python API unless an argument name ends in ``_kmh``.
+"""
+
+from .consist import Consist, ConsistError, articulated, mixed
+from .lateral import LateralModel, LateralOptions, lateral_model
+from .parameters import ParameterError, Parameters, load_parameters
+from .stability import (
+    CriticalSpeedResult,
+    ModalResult,
+    Mode,
+    critical_speed,
+    kinematic_frequency_truck,
+    kinematic_frequency_wheelset,
+    modes,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Consist",
+    "ConsistError",
+    "CriticalSpeedResult",
+    "LateralModel",
+    "LateralOptions",
+    "ModalResult",
+    "Mode",
+    "ParameterError",
+    "Parameters",
+    "articulated",
+    "critical_speed",
+    "kinematic_frequency_truck",
+    "kinematic_frequency_wheelset",
+    "lateral_model",
+    "load_parameters",
+    "mixed",
+    "modes",
+]

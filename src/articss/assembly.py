@@ -1,0 +1,165 @@
+"""Generic linear assembly of second-order models from elements.
+
+Every model of articss is assembled the same way: generalised coordinates with labels, bodies
+whose motions are *rows* (sparse linear combinations of coordinates), and elements that add
+``k * J_f^T J`` to a stiffness-like matrix and ``c * J_f^T J`` to a damping-like matrix, where
+``J`` is the element's deflection row and ``J_f`` the row on which its force does work
+(``J_f = J`` for every ordinary spring or damper, which keeps the matrices symmetric).
+
+Speed enters in canonical form so that sweeps over speed never re-assemble::
+
+    M q'' + (C0 + C1/V + C2 V) q' + (K0 + K1 V) q = 0
+
+(creep damping is ``C1/V``; the gyroscopic term ``C2 V``). The lateral and vertical models
+use :class:`Assembler`; analyses only see the resulting matrices.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["Row", "row", "combine", "Assembler", "TERMS"]
+
+#: A sparse linear combination of coordinates: ``{dof index: coefficient}``.
+Row = dict
+
+#: Matrix names an element may contribute to.
+TERMS = ("M", "C0", "C1", "C2", "K0", "K1")
+
+
+def row(*pairs) -> Row:
+    """Build a row from ``(index, coefficient)`` pairs (repeated indices add).
+
+    Parameters
+    ----------
+    *pairs : tuple of (int, float)
+
+    Returns
+    -------
+    dict
+    """
+    out: Row = {}
+    for idx, coef in pairs:
+        if coef != 0.0:
+            out[idx] = out.get(idx, 0.0) + coef
+    return out
+
+
+def combine(*terms) -> Row:
+    """Linear combination ``sum(c_i * row_i)`` of rows, given as ``(c_i, row_i)`` pairs.
+
+    Parameters
+    ----------
+    *terms : tuple of (float, dict)
+
+    Returns
+    -------
+    dict
+    """
+    out: Row = {}
+    for coef, r in terms:
+        if coef == 0.0:
+            continue
+        for idx, val in r.items():
+            out[idx] = out.get(idx, 0.0) + coef * val
+    return {k: v for k, v in out.items() if v != 0.0}
+
+
+class Assembler:
+    """Accumulates element contributions into sparse matrices.
+
+    Parameters
+    ----------
+    labels : sequence of str
+        Coordinate labels, in matrix order; each must be unique.
+    """
+
+    def __init__(self, labels: Sequence[str]):
+        self.labels = tuple(labels)
+        if len(set(self.labels)) != len(self.labels):
+            raise ValueError("coordinate labels must be unique")
+        self.index = {name: i for i, name in enumerate(self.labels)}
+        self.n = len(self.labels)
+        self._coo: dict[str, tuple[list, list, list]] = {t: ([], [], []) for t in TERMS}
+        self._inputs: dict[str, Row] = {}
+
+    def dof(self, label: str) -> Row:
+        """Unit row of the coordinate ``label``."""
+        return {self.index[label]: 1.0}
+
+    def add(self, term: str, value: float, j: Row, j_force: Row | None = None) -> None:
+        """Add ``value * j_force^T j`` to matrix ``term``.
+
+        Parameters
+        ----------
+        term : str
+            One of ``TERMS``.
+        value : float
+            Stiffness, damping or inertia of the element.
+        j : dict
+            Deflection (or velocity, or acceleration) row.
+        j_force : dict, optional
+            Row on which the element's force does virtual work; default ``j``.
+        """
+        if value == 0.0:
+            return
+        jf = j if j_force is None else j_force
+        rows, cols, vals = self._coo[term]
+        for a, ca in jf.items():
+            for b, cb in j.items():
+                rows.append(a)
+                cols.append(b)
+                vals.append(value * ca * cb)
+
+    def add_entry(self, term: str, i: int, j: int, value: float) -> None:
+        """Add a single entry (for non-symmetric terms such as creep coupling)."""
+        if value != 0.0:
+            rows, cols, vals = self._coo[term]
+            rows.append(i)
+            cols.append(j)
+            vals.append(value)
+
+    def mass(self, value: float, j: Row) -> None:
+        """Add a body's inertia ``value`` moving with row ``j`` (kinetic energy ½ m (j q')²)."""
+        self.add("M", value, j)
+
+    def spring(self, k: float, c: float, j: Row, j_force: Row | None = None) -> None:
+        """Add a parallel spring ``k`` and damper ``c`` acting on deflection row ``j``."""
+        self.add("K0", k, j, j_force)
+        self.add("C0", c, j, j_force)
+
+    def force_input(self, name: str, j_force: Row) -> None:
+        """Declare an input (a force pair) doing work on row ``j_force``."""
+        if name in self._inputs:
+            raise ValueError(f"input {name!r} declared twice")
+        self._inputs[name] = dict(j_force)
+
+    def sparse(self, term: str) -> sp.csr_matrix:
+        """Assembled matrix ``term`` as a CSR sparse matrix (duplicates summed)."""
+        rows, cols, vals = self._coo[term]
+        return sp.csr_matrix((vals, (rows, cols)), shape=(self.n, self.n))
+
+    def dense(self, term: str) -> np.ndarray:
+        """Assembled matrix ``term`` as a dense array."""
+        return self.sparse(term).toarray()
+
+    def input_matrix(self) -> tuple[tuple[str, ...], np.ndarray]:
+        """Names and ``n x m`` generalised-force matrix of the declared inputs."""
+        names = tuple(self._inputs)
+        B = np.zeros((self.n, len(names)))
+        for k, name in enumerate(names):
+            for i, c in self._inputs[name].items():
+                B[i, k] += c
+        return names, B
+
+
+def check_finite(matrices: Mapping[str, np.ndarray] | Iterable[np.ndarray]) -> None:
+    """Raise ValueError if any assembled matrix holds NaN or inf (a bad parameter slipped in)."""
+    items = matrices.items() if isinstance(matrices, Mapping) else enumerate(matrices)
+    for name, m in items:
+        data = m.data if sp.issparse(m) else np.asarray(m)
+        if not np.all(np.isfinite(data)):
+            raise ValueError(f"assembled matrix {name} is not finite")

@@ -1,0 +1,428 @@
+"""Lateral stability model of articulated consists (report chapter 2, Model I and Model II).
+
+Coordinates (report Table 2-1, Model II, 9n+8 for n cars): for each truck, front wheelset
+lateral and yaw, rear wheelset lateral and yaw, truck frame lateral, yaw and roll; then the
+lateral displacement of every joint; then the roll of every car body. Conventional vehicles of
+a mixed consist add their body lateral, yaw and roll at the end.
+
+Labels: ``truck3.ws1.y``, ``truck3.ws1.yaw``, ``truck3.ws2.y``, ``truck3.ws2.yaw``,
+``truck3.y``, ``truck3.yaw``, ``truck3.roll``, ``joint4.y``, ``car2.roll``, ``conv1.y`` ...
+
+The equations of motion are assembled element by element (:mod:`articss.assembly`) from the
+elements of report §2.2 rather than by transcribing eq. 2-7..2-25; ``docs/modelling.md`` lists
+where the printed equations differ from the assembled ones and why. Speed enters as
+
+    M q'' + (C0 + C1/V + C2 V) q' + K q = B u
+
+with the creep damping in ``C1`` and the wheelset gyroscopic term in ``C2``. Sign convention:
+x forward, y left, z up; yaw positive turning the front to +y; a point ``x`` ahead of a body's cg
+and ``h`` below it moves laterally by ``y + x*yaw + h*roll``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import Assembler, check_finite, combine
+from .consist import Car, Consist
+
+__all__ = ["LateralOptions", "LateralModel", "lateral_model", "dof_labels"]
+
+
+@dataclass(frozen=True)
+class LateralOptions:
+    """Modelling choices where the report is ambiguous or mistaken (see docs/modelling.md).
+
+    Attributes
+    ----------
+    yaw_creep : {"corrected", "printed"}
+        Longitudinal creep yaw moment from the rolling-radius difference. ``"corrected"``
+        (default): ``-2 a f33 lambda y / r0`` (N m), dimensionally right. ``"printed"``: eq. 2-7
+        as printed, ``-2 f33 lambda y / r0``, missing the factor ``a``.
+    wheelset_roll : {"consistent", "report"}
+        The primary vertical suspension resists the difference of wheelset roll
+        (``gamma*y_w/a``) and truck roll. ``"consistent"`` (default) lets that moment do work on
+        the wheelset lateral coordinate too (symmetric stiffness, energy-consistent);
+        ``"report"`` applies it to the truck roll only, as eq. 2-7/2-12 are printed.
+    c_sy_factor : float
+        Multiplier of the joint-to-truck lateral damping. 1 (default) as eq. 2-22 and the
+        stiffness term; 2 reproduces the ``2 C_sy`` printed in the truck lateral equation.
+    gyroscopic : bool
+        Keep the wheelset spin gyroscopic yaw term ``-I_wy V gamma y'/(a r0)`` of eq. 2-7
+        (default True).
+    """
+
+    yaw_creep: str = "corrected"
+    wheelset_roll: str = "consistent"
+    c_sy_factor: float = 1.0
+    gyroscopic: bool = True
+
+    def __post_init__(self):
+        if self.yaw_creep not in ("corrected", "printed"):
+            raise ValueError("yaw_creep must be 'corrected' or 'printed'")
+        if self.wheelset_roll not in ("consistent", "report"):
+            raise ValueError("wheelset_roll must be 'consistent' or 'report'")
+        if not np.isfinite(self.c_sy_factor) or self.c_sy_factor < 0:
+            raise ValueError("c_sy_factor must be a finite number >= 0")
+
+
+def dof_labels(consist: Consist) -> tuple[str, ...]:
+    """Lateral coordinate labels of ``consist``, in matrix order (report Table 2-1).
+
+    Parameters
+    ----------
+    consist : Consist
+
+    Returns
+    -------
+    tuple of str
+    """
+    labels = []
+    for t in consist.trucks:
+        n = t.name
+        labels += [f"{n}.ws1.y", f"{n}.ws1.yaw", f"{n}.ws2.y", f"{n}.ws2.yaw",
+                   f"{n}.y", f"{n}.yaw", f"{n}.roll"]
+    labels += [f"{j.name}.y" for j in consist.joints]
+    labels += [f"{c.name}.roll" for c in consist.cars if c.kind == "articulated"]
+    for c in consist.cars:
+        if c.kind == "conventional":
+            labels += [f"{c.name}.y", f"{c.name}.yaw", f"{c.name}.roll"]
+    return tuple(labels)
+
+
+class _Body:
+    """Rows of a rigid body's lateral, yaw and roll motion, and its point kinematics."""
+
+    def __init__(self, y: dict, yaw: dict, roll: dict):
+        self.y, self.yaw, self.roll = y, yaw, roll
+
+    def point(self, x: float = 0.0, h: float = 0.0) -> dict:
+        """Lateral motion of the point ``x`` ahead of the cg and ``h`` below it."""
+        return combine((1.0, self.y), (x, self.yaw), (h, self.roll))
+
+
+class LateralModel:
+    """Assembled lateral model of a consist.
+
+    Build with :func:`lateral_model`. Matrices are stored in canonical speed form, so
+    :meth:`matrices` and :meth:`state_space` at any speed cost no re-assembly.
+
+    Attributes
+    ----------
+    consist : Consist
+    options : LateralOptions
+    dof_labels : tuple of str
+        Coordinate labels, matrix order.
+    M, K, C0, C1, C2 : numpy.ndarray
+        ``M q'' + (C0 + C1/V + C2 V) q' + K q = B u``.
+    input_names : tuple of str
+        Force inputs: ``truckK.yaw_actuator`` (a torque, N m, in parallel with the yaw dampers
+        of truck K, acting on the truck and, in reaction, on the car bodies it connects).
+    B : numpy.ndarray
+        ``n x m`` generalised-force matrix of the inputs.
+    """
+
+    def __init__(self, consist: Consist, options: LateralOptions | None = None):
+        self.consist = consist
+        self.options = options or LateralOptions()
+        self.dof_labels = dof_labels(consist)
+        asm = Assembler(self.dof_labels)
+        self._assemble(asm)
+        self.M = asm.dense("M")
+        self.K = asm.dense("K0")
+        self.C0 = asm.dense("C0")
+        self.C1 = asm.dense("C1")
+        self.C2 = asm.dense("C2")
+        self._sparse = {t: asm.sparse(t) for t in ("M", "K0", "C0", "C1", "C2")}
+        self.input_names, self.B = asm.input_matrix()
+        check_finite({"M": self.M, "K": self.K, "C0": self.C0, "C1": self.C1, "C2": self.C2})
+
+    # ------------------------------------------------------------------ assembly
+    def _bodies(self, asm: Assembler):
+        c = self.consist
+        d = asm.dof
+        trucks, wheelsets, cars, joints = {}, {}, {}, {}
+        for t in c.trucks:
+            n = t.name
+            trucks[t.number] = _Body(d(f"{n}.y"), d(f"{n}.yaw"), d(f"{n}.roll"))
+            g_a = t.values["gamma"] / t.values["a"]
+            for k in (1, 2):
+                y = d(f"{n}.ws{k}.y")
+                wheelsets[(t.number, k)] = _Body(y, d(f"{n}.ws{k}.yaw"), {**{i: g_a * v for i, v
+                                                                           in y.items()}})
+        for j in c.joints:
+            joints[j.number] = d(f"{j.name}.y")
+        for car in c.cars:
+            if car.kind == "articulated":
+                yf, yr = joints[car.front_joint], joints[car.rear_joint]
+                L = car.length
+                y_cg = combine((car.s_r / L, yf), (car.s_f / L, yr))
+                yaw = combine((1.0 / L, yf), (-1.0 / L, yr))
+                cars[car.number] = _Body(y_cg, yaw, d(f"{car.name}.roll"))
+            else:
+                n = car.name
+                cars[car.number] = _Body(d(f"{n}.y"), d(f"{n}.yaw"), d(f"{n}.roll"))
+        return trucks, wheelsets, cars, joints
+
+    def _assemble(self, asm: Assembler) -> None:
+        c = self.consist
+        trucks, wheelsets, cars, joints = self._bodies(asm)
+
+        for t in c.trucks:
+            v = t.values
+            tb = trucks[t.number]
+            asm.mass(v["m_t"], tb.y)
+            asm.mass(v["i_tz"], tb.yaw)
+            asm.mass(v["i_tx"], tb.roll)
+            for k, x in ((1, v["d_f"]), (2, -v["d_r"])):
+                wb = wheelsets[(t.number, k)]
+                asm.mass(v["m_w"], wb.y)
+                asm.mass(v["i_wz"], wb.yaw)
+                self._primary(asm, v, tb, wb, x)
+                self._creep(asm, v, wb)
+        for j in c.joints:
+            asm.mass(j.mass, joints[j.number])
+        for car in c.cars:
+            cb = cars[car.number]
+            asm.mass(car.values["m_c"], cb.y)
+            asm.mass(car.values["i_cz"], cb.yaw)
+            asm.mass(car.values["i_cx"], cb.roll)
+
+        for t in c.trucks:
+            self._truck_connection(asm, t, trucks[t.number], cars, joints)
+        # Inter-car yaw and roll connections across each articulation joint (eq. 2-20, 2-25).
+        for j in c.joints:
+            if j.front_car is None or j.rear_car is None:
+                continue
+            rear = c.car(j.rear_car)
+            fb, rb = cars[j.front_car], cars[j.rear_car]
+            cv = rear.values
+            asm.spring(cv["k_cz"], cv["c_cz"], combine((1.0, fb.yaw), (-1.0, rb.yaw)))
+            # eq. 2-25 writes 2 k_cx, 2 C_cx (a pair of roll elements)
+            asm.spring(2 * cv["k_cx"], 2 * cv["c_cx"], combine((1.0, fb.roll), (-1.0, rb.roll)))
+        for cp in c.couplers:
+            self._coupler(asm, cp, cars)
+
+    def _primary(self, asm, v, tb: _Body, wb: _Body, x: float) -> None:
+        # Two axle boxes per wheelset at +-b: lateral 2 k_py, yaw 2 k_px b^2, roll 2 k_pz b^2.
+        lat = combine((1.0, tb.point(x, v["h4"])), (-1.0, wb.y))
+        asm.spring(2 * v["k_py"], 2 * v["c_py"], lat)
+        b2 = v["b"] ** 2
+        asm.spring(2 * v["k_px"] * b2, 2 * v["c_px"] * b2, combine((1.0, wb.yaw), (-1.0, tb.yaw)))
+        roll = combine((1.0, wb.roll), (-1.0, tb.roll))
+        jf = None if self.options.wheelset_roll == "consistent" else combine((-1.0, tb.roll))
+        asm.spring(2 * v["k_pz"] * b2, 2 * v["c_pz"] * b2, roll, jf)
+
+    def _creep(self, asm, v, wb: _Body) -> None:
+        """Kalker linear creep and gravitational stiffness of one wheelset (eq. 2-3..2-7)."""
+        (iy,) = wb.y
+        (ip,) = wb.yaw
+        f11, f12, f22, f33 = v["f11"], v["f12"], v["f22"], v["f33"]
+        a, r0, lam = v["a"], v["r0"], v["conicity"]
+        dlt, gam, w = v["delta"], v["gamma"], v["w_app"]
+        roll_vel = 1.0 + r0 * gam / a  # lateral creepage includes r0 * d(phi_w)/dt
+        # lateral force
+        asm.add_entry("C1", iy, iy, 2 * f11 * roll_vel)
+        asm.add_entry("C1", iy, ip, 2 * f12)
+        asm.add_entry("K0", iy, ip, -2 * f11)
+        asm.add_entry("K0", iy, iy, -2 * f12 * dlt / (a * r0) + w * (dlt + gam) / a)
+        # yaw moment
+        asm.add_entry("C1", ip, ip, 2 * a * a * f33 + 2 * f22)
+        asm.add_entry("C1", ip, iy, -2 * f12 * roll_vel)
+        k_long = 2 * a * f33 * lam / r0 if self.options.yaw_creep == "corrected" else (
+            2 * f33 * lam / r0
+        )
+        asm.add_entry("K0", ip, iy, k_long - 2 * f22 * dlt / (a * r0))
+        asm.add_entry("K0", ip, ip, 2 * f12 - a * w * v["delta0"])
+        if self.options.gyroscopic:
+            asm.add_entry("C2", ip, iy, v["i_wy"] * gam / (a * r0))
+
+    def _truck_connection(self, asm, t, tb: _Body, cars, joints) -> None:
+        v = t.values
+        c = self.consist
+        p2 = v["p"] ** 2
+        yaw_rows = []
+        if t.kind in ("shared", "end"):
+            # Joint (or end-car point) to truck, lateral, at h3 above the truck cg (eq. 2-22).
+            lat = combine((1.0, tb.point(0.0, -v["h3"])), (-1.0, joints[t.joint]))
+            asm.spring(v["k_sy"], self.options.c_sy_factor * v["c_sy"], lat)
+            for car_no, kk, cc in ((t.front_car, "k_jtf", "c_jtf"), (t.rear_car, "k_jtm", "c_jtm")):
+                if car_no is None:
+                    continue
+                cb = cars[car_no]
+                yaw = combine((1.0, cb.yaw), (-1.0, tb.yaw))
+                asm.spring(v[kk], v[cc], yaw)
+                yaw_rows.append(yaw)
+                asm.spring(2 * v["k_sz"] * p2, 2 * v["c_sz"] * p2,
+                           combine((1.0, cb.roll), (-1.0, tb.roll)))
+        else:
+            car_no = t.front_car if t.front_car is not None else t.rear_car
+            car: Car = c.car(car_no)
+            cv = car.values
+            cb = cars[car_no]
+            x_on_car = car.s_f if t.rear_car == car_no else -car.s_r
+            lat = combine((1.0, tb.point(0.0, -v["h3"])), (-1.0, cb.point(x_on_car)))
+            asm.spring(cv["k_sy"], cv["c_sy"], lat)
+            yaw = combine((1.0, cb.yaw), (-1.0, tb.yaw))
+            asm.spring(cv["k_yaw"], cv["c_yaw"], yaw)
+            yaw_rows.append(yaw)
+            asm.spring(2 * cv["k_sz"] * p2, 2 * cv["c_sz"] * p2,
+                       combine((1.0, cb.roll), (-1.0, tb.roll)))
+        # Yaw actuator in parallel with the yaw dampers: a torque u acting on the truck and,
+        # in reaction, shared equally by the connected car bodies.
+        share = 1.0 / len(yaw_rows)
+        asm.force_input(f"{t.name}.yaw_actuator", combine(*[(share, r) for r in yaw_rows]))
+
+    def _coupler(self, asm, cp, cars) -> None:
+        c = self.consist
+        front, rear = c.car(cp.front_car), c.car(cp.rear_car)
+        from .consist import _end_offset
+
+        xf = -_end_offset(front, "rear", c.params)
+        xr = _end_offset(rear, "front", c.params)
+        fb, rb = cars[front.number], cars[rear.number]
+        v = cp.values
+        asm.spring(v["k_y"], v["c_y"], combine((1.0, fb.point(xf)), (-1.0, rb.point(xr))))
+        asm.spring(v["k_yaw"], v["c_yaw"], combine((1.0, fb.yaw), (-1.0, rb.yaw)))
+
+    # ------------------------------------------------------------------ exports
+    @property
+    def n_dof(self) -> int:
+        """Number of coordinates."""
+        return len(self.dof_labels)
+
+    def damping(self, speed: float) -> np.ndarray:
+        """Damping matrix ``C0 + C1/V + C2 V`` (N s/m and consistent units) at ``speed`` (m/s)."""
+        speed = _check_speed(speed)
+        return self.C0 + self.C1 / speed + self.C2 * speed
+
+    def matrices(self, speed: float):
+        """Second-order matrices at a forward speed.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed, m/s (> 0).
+
+        Returns
+        -------
+        M, C, K : numpy.ndarray
+            ``M q'' + C q' + K q = B u``.
+        """
+        return self.M, self.damping(speed), self.K
+
+    def state_matrix(self, speed: float) -> np.ndarray:
+        """First-order state matrix ``A`` for states ``[q, q']`` at ``speed`` (m/s).
+
+        Parameters
+        ----------
+        speed : float
+            m/s.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``2n x 2n``.
+        """
+        M, C, K = self.matrices(speed)
+        n = self.n_dof
+        Minv = np.linalg.inv(M)
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -Minv @ K
+        A[n:, n:] = -Minv @ C
+        return A
+
+    def state_space(self, speed: float, outputs: str = "states"):
+        """Export the model at ``speed`` as a named ``control.StateSpace``.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed, m/s.
+        outputs : {"states", "positions"}
+            ``"states"`` (default): every state is an output; ``"positions"``: the
+            coordinates only.
+
+        Returns
+        -------
+        control.StateSpace
+            States ``<label>`` (m or rad) and ``<label>_dot`` (m/s or rad/s); inputs
+            ``truckK.yaw_actuator`` (N m); outputs as requested, named like the states.
+        """
+        import control
+
+        A = self.state_matrix(speed)
+        n = self.n_dof
+        Minv = np.linalg.inv(self.M)
+        B = np.vstack([np.zeros((n, len(self.input_names))), Minv @ self.B])
+        states = list(self.dof_labels) + [f"{s}_dot" for s in self.dof_labels]
+        if outputs == "states":
+            C = np.eye(2 * n)
+            out_names = states
+        elif outputs == "positions":
+            C = np.hstack([np.eye(n), np.zeros((n, n))])
+            out_names = list(self.dof_labels)
+        else:
+            raise ValueError("outputs must be 'states' or 'positions'")
+        D = np.zeros((C.shape[0], B.shape[1]))
+        return control.ss(A, B, C, D, states=states, inputs=list(self.input_names),
+                          outputs=out_names, name=f"lateral_{speed:.3g}mps")
+
+    def dof_index(self, label: str) -> int:
+        """Matrix index of coordinate ``label`` (ValueError naming close labels if unknown)."""
+        try:
+            return self.dof_labels.index(label)
+        except ValueError:
+            import difflib
+
+            close = difflib.get_close_matches(label, self.dof_labels, n=3)
+            raise ValueError(f"unknown coordinate {label!r}; close: {close}") from None
+
+    def __repr__(self) -> str:
+        return f"LateralModel({self.consist.describe()}, {self.n_dof} DOF)"
+
+
+def _check_speed(speed) -> float:
+    try:
+        v = float(speed)
+    except (TypeError, ValueError):
+        raise ValueError(f"speed must be a number (m/s), got {speed!r}") from None
+    if not np.isfinite(v) or v <= 0.0:
+        raise ValueError(f"speed must be finite and > 0 m/s, got {speed!r}")
+    return v
+
+
+def lateral_model(consist: Consist, options: LateralOptions | None = None, **kw) -> LateralModel:
+    """Assemble the lateral stability model of a consist.
+
+    Parameters
+    ----------
+    consist : Consist
+        From :func:`articss.articulated` or :func:`articss.mixed`.
+    options : LateralOptions, optional
+        Modelling choices; keyword arguments (``yaw_creep=``, ``wheelset_roll=``,
+        ``c_sy_factor=``, ``gyroscopic=``) are a shortcut.
+    **kw
+        Fields of :class:`LateralOptions`.
+
+    Returns
+    -------
+    LateralModel
+
+    Examples
+    --------
+    >>> import articss
+    >>> model = articss.lateral_model(articss.articulated(10))
+    >>> model.n_dof
+    98
+    """
+    if options is not None and kw:
+        raise TypeError("give either options= or keyword options, not both")
+    if options is None:
+        options = LateralOptions(**kw)
+    if not isinstance(consist, Consist):
+        raise TypeError(f"lateral_model needs a Consist, got {type(consist).__name__}")
+    return LateralModel(consist, options)

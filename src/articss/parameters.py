@@ -1,0 +1,503 @@
+"""Parameter sets: loading, validation, per-element overrides.
+
+A parameter set is the report's Table 2-2 in SI units, one key per symbol of the report's
+nomenclature in lowercase (``m_c``, ``k_py``, ``f11``, ...), plus
+
+* optional end-of-consist keys (``k_sy_end``, ...) that default to their inner counterpart,
+* a ``[conventional]`` section (conventional vehicles of mixed consists),
+* a ``[coupler]`` section (coupling of a conventional vehicle to its neighbour),
+* per-element override sections ``[car.N]``, ``[truck.N]``, ``[joint.N]`` where ``N`` is a
+  1-based index counted from the front of the articulated set, or ``first`` / ``last``.
+
+The built-in baseline is ``articss/data/baseline.toml``; its comments give each value's source.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from types import MappingProxyType
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = [
+    "ParameterError",
+    "Parameters",
+    "load_parameters",
+    "baseline_path",
+    "BASE_KEYS",
+    "UNITS",
+]
+
+
+class ParameterError(ValueError):
+    """A parameter key or value is invalid (unknown key, NaN, non-positive mass, ...)."""
+
+
+# key -> (unit, description, rule) with rule "pos" (> 0), "nonneg" (>= 0) or "any".
+_SPEC: dict[str, tuple[str, str, str]] = {
+    "m_c": ("kg", "car body mass", "pos"),
+    "m_t": ("kg", "truck frame mass", "pos"),
+    "m_w": ("kg", "wheelset mass", "pos"),
+    "m_j": ("kg", "articulation joint mass", "nonneg"),
+    "i_cx": ("kg m^2", "car body roll inertia", "pos"),
+    "i_cz": ("kg m^2", "car body yaw inertia", "pos"),
+    "i_cy": ("kg m^2", "car body pitch inertia", "pos"),
+    "i_tx": ("kg m^2", "truck frame roll inertia", "pos"),
+    "i_tz": ("kg m^2", "truck frame yaw inertia", "pos"),
+    "i_ty": ("kg m^2", "truck frame pitch inertia", "pos"),
+    "i_wx": ("kg m^2", "wheelset roll inertia", "pos"),
+    "i_wy": ("kg m^2", "wheelset spin inertia", "pos"),
+    "i_wz": ("kg m^2", "wheelset yaw inertia", "pos"),
+    "k_px": ("N/m", "primary longitudinal stiffness per axle box", "nonneg"),
+    "k_py": ("N/m", "primary lateral stiffness per axle box", "nonneg"),
+    "k_pz": ("N/m", "primary vertical stiffness per axle box", "nonneg"),
+    "c_px": ("N s/m", "primary longitudinal damping per axle box", "nonneg"),
+    "c_py": ("N s/m", "primary lateral damping per axle box", "nonneg"),
+    "c_pz": ("N s/m", "primary vertical damping per axle box", "nonneg"),
+    "k_sy": ("N/m", "joint-to-truck lateral stiffness", "nonneg"),
+    "c_sy": ("N s/m", "joint-to-truck lateral damping", "nonneg"),
+    "k_sz": ("N/m", "secondary vertical stiffness per spring", "nonneg"),
+    "c_sz": ("N s/m", "secondary vertical damping per damper", "nonneg"),
+    "k_jtf": ("N m/rad", "female joint-to-truck yaw stiffness", "nonneg"),
+    "k_jtm": ("N m/rad", "male joint-to-truck yaw stiffness", "nonneg"),
+    "c_jtf": ("N m s/rad", "female joint-to-truck yaw damping", "nonneg"),
+    "c_jtm": ("N m s/rad", "male joint-to-truck yaw damping", "nonneg"),
+    "k_s": ("N/m", "joint-to-truck vertical stiffness", "nonneg"),
+    "c_s": ("N s/m", "joint-to-truck vertical damping", "nonneg"),
+    "k_cx": ("N m/rad", "inter-car roll stiffness", "nonneg"),
+    "c_cx": ("N m s/rad", "inter-car roll damping", "nonneg"),
+    "k_cz": ("N m/rad", "inter-car yaw stiffness", "nonneg"),
+    "c_cz": ("N m s/rad", "inter-car yaw damping", "nonneg"),
+    "k_cy": ("N m/rad", "inter-car pitch stiffness", "nonneg"),
+    "c_cy": ("N m s/rad", "inter-car pitch damping", "nonneg"),
+    "f11": ("N", "lateral creep coefficient per wheel", "nonneg"),
+    "f12": ("N m", "lateral-spin creep coefficient per wheel", "any"),
+    "f22": ("N m^2", "spin creep coefficient per wheel", "nonneg"),
+    "f33": ("N", "longitudinal creep coefficient per wheel", "nonneg"),
+    "conicity": ("-", "effective conicity", "nonneg"),
+    "delta": ("-", "contact angle coefficient", "any"),
+    "gamma": ("-", "roll angle coefficient", "any"),
+    "delta0": ("rad", "contact angle offset", "any"),
+    "w_app": ("N", "applied load per wheel", "nonneg"),
+    "r0": ("m", "centred rolling radius", "pos"),
+    "a": ("m", "track semi-gauge", "pos"),
+    "b": ("m", "primary suspension lateral semi-distance", "pos"),
+    "p": ("m", "secondary suspension lateral semi-distance", "pos"),
+    "s_f": ("m", "car cg to front joint", "pos"),
+    "s_r": ("m", "car cg to rear joint", "pos"),
+    "d_f": ("m", "truck cg to front wheelset", "pos"),
+    "d_r": ("m", "truck cg to rear wheelset", "pos"),
+    "h3": ("m", "joint lateral suspension height above truck cg", "any"),
+    "h4": ("m", "primary lateral suspension depth below truck cg", "any"),
+    "a_tf": ("m", "truck cg to front secondary vertical spring", "nonneg"),
+    "a_tr": ("m", "truck cg to rear secondary vertical spring", "nonneg"),
+    "c_f": ("m", "printed c_f of Table 2-2 (vertical geometry)", "nonneg"),
+    "c_r": ("m", "printed c_r of Table 2-2 (vertical geometry)", "nonneg"),
+    "s_end": ("m", "end car cg to its conventional end truck (Model II)", "pos"),
+    "w_app_end": ("N", "applied load per wheel on Model II end trucks", "nonneg"),
+    "m_j_end": ("kg", "mass at the outer end point of a Model II end car", "nonneg"),
+}
+
+# Optional end-truck connection keys of Model II: absent means "same as the inner key".
+_INHERIT: dict[str, str] = {
+    "k_sy_end": "k_sy",
+    "c_sy_end": "c_sy",
+    "k_yaw_end": "k_jtm",
+    "c_yaw_end": "c_jtm",
+    "k_sz_end": "k_sz",
+    "c_sz_end": "c_sz",
+    "h3_end": "h3",
+}
+for _k, _parent in _INHERIT.items():
+    _u, _d, _r = _SPEC[_parent]
+    _SPEC[_k] = (_u, f"Model II end-truck connection: {_d}", _r)
+
+_SECTION_SPEC: dict[str, dict[str, tuple[str, str, str]]] = {
+    "conventional": {
+        "m_c": ("kg", "conventional body mass", "pos"),
+        "i_cx": ("kg m^2", "conventional body roll inertia", "pos"),
+        "i_cz": ("kg m^2", "conventional body yaw inertia", "pos"),
+        "i_cy": ("kg m^2", "conventional body pitch inertia", "pos"),
+        "s_t": ("m", "body cg to each truck centre", "pos"),
+        "l_end": ("m", "body cg to its coupler", "pos"),
+        "k_sy": ("N/m", "secondary lateral stiffness per truck", "nonneg"),
+        "c_sy": ("N s/m", "secondary lateral damping per truck", "nonneg"),
+        "k_yaw": ("N m/rad", "secondary yaw stiffness per truck", "nonneg"),
+        "c_yaw": ("N m s/rad", "yaw damping per truck", "nonneg"),
+        "k_sz": ("N/m", "secondary vertical stiffness per spring", "nonneg"),
+        "c_sz": ("N s/m", "secondary vertical damping per damper", "nonneg"),
+        "w_app": ("N", "load per wheel", "nonneg"),
+    },
+    "coupler": {
+        "k_y": ("N/m", "coupler lateral stiffness", "nonneg"),
+        "c_y": ("N s/m", "coupler lateral damping", "nonneg"),
+        "k_yaw": ("N m/rad", "coupler yaw stiffness", "nonneg"),
+        "c_yaw": ("N m s/rad", "coupler yaw damping", "nonneg"),
+        "k_z": ("N/m", "coupler vertical stiffness", "nonneg"),
+        "c_z": ("N s/m", "coupler vertical damping", "nonneg"),
+        "l_overhang": ("m", "end truck centre to coupler face", "nonneg"),
+    },
+}
+
+#: Keys that may be overridden per car, per truck and per joint.
+CAR_KEYS = frozenset(
+    "m_c i_cx i_cz i_cy s_f s_r c_f c_r k_cx c_cx k_cz c_cz k_cy c_cy".split()
+)
+TRUCK_KEYS = frozenset(
+    (
+        "m_t m_w i_tx i_tz i_ty i_wx i_wy i_wz k_px k_py k_pz c_px c_py c_pz k_sy c_sy "
+        "k_sz c_sz k_jtf k_jtm c_jtf c_jtm k_s c_s f11 f12 f22 f33 conicity delta gamma "
+        "delta0 w_app r0 a b p d_f d_r h3 h4 a_tf a_tr"
+    ).split()
+)
+JOINT_KEYS = frozenset({"m_j"})
+_ELEMENT_KEYS = {"car": CAR_KEYS, "truck": TRUCK_KEYS, "joint": JOINT_KEYS}
+
+BASE_KEYS = frozenset(k for k in _SPEC if k not in _INHERIT)
+UNITS: Mapping[str, str] = MappingProxyType({k: v[0] for k, v in _SPEC.items()})
+
+
+def baseline_path() -> Path:
+    """Path of the built-in baseline parameter file (report Table 2-2).
+
+    Returns
+    -------
+    pathlib.Path
+        Location of ``baseline.toml`` inside the installed package.
+    """
+    return Path(str(resources.files("articss") / "data" / "baseline.toml"))
+
+
+def _unknown(key: str, valid, where: str) -> ParameterError:
+    close = difflib.get_close_matches(key, sorted(valid), n=3, cutoff=0.5)
+    hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+    return ParameterError(f"unknown parameter {key!r} in {where}{hint}")
+
+
+def _check_value(key: str, value, rule: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        try:
+            value = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(f"parameter {key!r}: {value!r} is not a number") from None
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"parameter {key!r}: value {value} is not finite")
+    if rule == "pos" and value <= 0.0:
+        raise ParameterError(f"parameter {key!r}: must be > 0, got {value}")
+    if rule == "nonneg" and value < 0.0:
+        raise ParameterError(f"parameter {key!r}: must be >= 0, got {value}")
+    return value
+
+
+def _parse_element_section(name: str) -> tuple[str, str]:
+    kind, _, idx = name.partition(".")
+    if kind not in _ELEMENT_KEYS or not idx:
+        raise ParameterError(f"unknown section {name!r}")
+    if idx not in ("first", "last"):
+        try:
+            if int(idx) < 1:
+                raise ValueError
+        except ValueError:
+            raise ParameterError(
+                f"section {name!r}: index must be a positive integer, 'first' or 'last'"
+            ) from None
+    return kind, idx
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """A validated parameter set (SI units).
+
+    Use :func:`load_parameters` to build one. Base values are read with ``params["k_py"]`` or
+    ``params.k_py``; per-element values with :meth:`car`, :meth:`truck`, :meth:`joint`.
+
+    Attributes
+    ----------
+    values : Mapping[str, float]
+        Base values, by key (see ``articss.parameters.UNITS`` for units).
+    sections : Mapping[str, Mapping[str, float]]
+        ``conventional`` and ``coupler`` values.
+    elements : Mapping[str, Mapping[str, float]]
+        Per-element overrides keyed ``"car.3"``, ``"truck.last"``, ``"joint.first"``...
+    source : str
+        Where the set came from (file path, plus ``"+overrides"`` when changed).
+    """
+
+    values: Mapping[str, float]
+    sections: Mapping[str, Mapping[str, float]]
+    elements: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    source: str = "<memory>"
+
+    def __getitem__(self, key: str) -> float:
+        if key in self.values:
+            return self.values[key]
+        if key in _INHERIT:
+            return self.values[_INHERIT[key]]
+        raise _unknown(key, _SPEC, "parameter set")
+
+    def __getattr__(self, key: str) -> float:
+        if key.startswith("_"):
+            raise AttributeError(key)
+        try:
+            return self[key]
+        except ParameterError as exc:
+            raise AttributeError(str(exc)) from None
+
+    def section(self, name: str) -> Mapping[str, float]:
+        """Values of the ``conventional`` or ``coupler`` section.
+
+        Parameters
+        ----------
+        name : str
+            ``"conventional"`` or ``"coupler"``.
+
+        Returns
+        -------
+        Mapping[str, float]
+        """
+        if name not in _SECTION_SPEC:
+            raise _unknown(name, _SECTION_SPEC, "sections")
+        return self.sections[name]
+
+    def _element(self, kind: str, index: int, count: int) -> dict[str, float]:
+        if not 1 <= index <= count:
+            raise ParameterError(f"{kind} index {index} out of range 1..{count}")
+        keys = _ELEMENT_KEYS[kind]
+        out = {k: self[k] for k in keys if k in self.values}
+        # Order: first/last, then the explicit index, so "car.3" beats "car.last" for n = 3.
+        tags = []
+        if index == 1:
+            tags.append("first")
+        if index == count:
+            tags.append("last")
+        tags.append(str(index))
+        for tag in tags:
+            out.update(self.elements.get(f"{kind}.{tag}", {}))
+        return out
+
+    def car(self, index: int, count: int) -> dict[str, float]:
+        """Values for articulated car ``index`` (1-based, from the front) of ``count`` cars.
+
+        Parameters
+        ----------
+        index : int
+            Car number, 1 = front car.
+        count : int
+            Number of articulated cars.
+
+        Returns
+        -------
+        dict
+            The car keys (``CAR_KEYS``) with any ``[car.N]`` overrides applied.
+        """
+        return self._element("car", index, count)
+
+    def truck(self, index: int, count: int) -> dict[str, float]:
+        """Values for truck ``index`` (1-based, from the front) of ``count`` trucks.
+
+        Parameters
+        ----------
+        index : int
+            Truck number, 1 = front truck.
+        count : int
+            Number of trucks of the articulated set.
+
+        Returns
+        -------
+        dict
+            The truck keys (``TRUCK_KEYS``) with any ``[truck.N]`` overrides applied.
+        """
+        return self._element("truck", index, count)
+
+    def joint(self, index: int, count: int) -> dict[str, float]:
+        """Values for joint ``index`` (1-based) of ``count`` joints (``m_j``).
+
+        Parameters
+        ----------
+        index : int
+            Joint number, 1 = front joint.
+        count : int
+            Number of joints (cars + 1).
+
+        Returns
+        -------
+        dict
+        """
+        return self._element("joint", index, count)
+
+    def replace(self, **overrides) -> Parameters:
+        """Return a copy with some values changed (validated like :func:`load_parameters`).
+
+        Parameters
+        ----------
+        **overrides
+            ``key=value`` for base keys; ``"conventional.m_c"``, ``"coupler.k_y"``,
+            ``"car.3.m_c"``, ``"truck.last.w_app"`` (pass them with ``**{...}``) for sections
+            and elements.
+
+        Returns
+        -------
+        Parameters
+        """
+        if not overrides:
+            return self
+        values = dict(self.values)
+        sections = {k: dict(v) for k, v in self.sections.items()}
+        elements = {k: dict(v) for k, v in self.elements.items()}
+        for key, value in overrides.items():
+            _apply(key, value, values, sections, elements)
+        return _freeze(values, sections, elements, self.source.split("+")[0] + "+overrides")
+
+    def to_dict(self) -> dict:
+        """Plain nested dictionary (TOML-shaped) of the whole set.
+
+        Returns
+        -------
+        dict
+        """
+        out: dict = dict(self.values)
+        out.update({k: dict(v) for k, v in self.sections.items()})
+        out.update({k: dict(v) for k, v in self.elements.items()})
+        return out
+
+    def __repr__(self) -> str:
+        return f"Parameters(source={self.source!r}, {len(self.values)} values)"
+
+
+def _apply(key: str, value, values: dict, sections: dict, elements: dict) -> None:
+    parts = key.split(".")
+    if len(parts) == 1:
+        if key not in _SPEC:
+            raise _unknown(key, _SPEC, "parameter set")
+        values[key] = _check_value(key, value, _SPEC[key][2])
+    elif len(parts) == 2 and parts[0] in _SECTION_SPEC:
+        spec = _SECTION_SPEC[parts[0]]
+        if parts[1] not in spec:
+            raise _unknown(parts[1], spec, f"section [{parts[0]}]")
+        sections[parts[0]][parts[1]] = _check_value(key, value, spec[parts[1]][2])
+    elif len(parts) == 3:
+        kind, idx = _parse_element_section(f"{parts[0]}.{parts[1]}")
+        keys = _ELEMENT_KEYS[kind]
+        if parts[2] not in keys:
+            raise _unknown(parts[2], keys, f"section [{kind}.{idx}]")
+        elements.setdefault(f"{kind}.{idx}", {})[parts[2]] = _check_value(
+            key, value, _SPEC[parts[2]][2]
+        )
+    else:
+        raise _unknown(key, list(_SPEC) + list(_SECTION_SPEC), "parameter set")
+
+
+def _freeze(values, sections, elements, source) -> Parameters:
+    missing = sorted(BASE_KEYS - set(values))
+    if missing:
+        raise ParameterError(f"parameter set is missing keys: {', '.join(missing)}")
+    for name, spec in _SECTION_SPEC.items():
+        absent = sorted(set(spec) - set(sections.get(name, {})))
+        # Optional section keys default from the base set where one exists.
+        for k in absent:
+            if k in ("k_sz", "c_sz", "i_cy") and k in values:
+                sections.setdefault(name, {})[k] = values[k]
+            elif k in ("k_z", "c_z"):
+                sections.setdefault(name, {})[k] = 0.0
+            else:
+                raise ParameterError(f"section [{name}] is missing key {k!r}")
+    return Parameters(
+        values=MappingProxyType(dict(values)),
+        sections=MappingProxyType({k: MappingProxyType(dict(v)) for k, v in sections.items()}),
+        elements=MappingProxyType({k: MappingProxyType(dict(v)) for k, v in elements.items()}),
+        source=source,
+    )
+
+
+def _from_toml(data: dict, source: str, base: Parameters | None) -> Parameters:
+    values = dict(base.values) if base else {}
+    sections = {k: dict(v) for k, v in base.sections.items()} if base else {}
+    for name in _SECTION_SPEC:
+        sections.setdefault(name, {})
+    elements = {k: dict(v) for k, v in base.elements.items()} if base else {}
+    for key, value in data.items():
+        if isinstance(value, dict):
+            if key in _SECTION_SPEC:
+                for sk, sv in value.items():
+                    _apply(f"{key}.{sk}", sv, values, sections, elements)
+            elif key in _ELEMENT_KEYS:
+                # TOML parses [car.3] as {"car": {"3": {...}}}
+                for idx, table in value.items():
+                    if not isinstance(table, dict):
+                        raise ParameterError(f"section [{key}.{idx}] must be a table")
+                    for ek, ev in table.items():
+                        _apply(f"{key}.{idx}.{ek}", ev, values, sections, elements)
+            else:
+                raise _unknown(key, list(_SECTION_SPEC) + list(_ELEMENT_KEYS), source)
+        else:
+            _apply(key, value, values, sections, elements)
+    return _freeze(values, sections, elements, source)
+
+
+_BASELINE: Parameters | None = None
+
+
+def _baseline() -> Parameters:
+    global _BASELINE
+    if _BASELINE is None:
+        path = baseline_path()
+        with open(path, "rb") as fh:
+            _BASELINE = _from_toml(tomllib.load(fh), str(path), None)
+    return _BASELINE
+
+
+def load_parameters(path=None, overrides: Mapping | None = None, **kw) -> Parameters:
+    """Load and validate a parameter set.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path, optional
+        A TOML parameter file. Keys it leaves out keep their baseline value, so a file may hold
+        only what differs from the baseline. ``None`` (default) gives the built-in baseline
+        (report Table 2-2).
+    overrides : Mapping, optional
+        Further ``key: value`` changes, including dotted keys (``"car.3.m_c"``,
+        ``"truck.last.w_app"``, ``"conventional.m_c"``, ``"coupler.k_y"``).
+    **kw
+        Base-key changes, e.g. ``conicity=0.035``.
+
+    Returns
+    -------
+    Parameters
+
+    Raises
+    ------
+    ParameterError
+        Unknown key (the message names the closest valid keys), a value that is not a finite
+        number, a non-positive mass, inertia or length, a negative stiffness or damping, or a
+        file that cannot be read.
+
+    Examples
+    --------
+    >>> p = load_parameters(conicity=0.035)
+    >>> p.conicity
+    0.035
+    """
+    params = _baseline()
+    if path is not None:
+        try:
+            with open(path, "rb") as fh:
+                data = tomllib.load(fh)
+        except OSError as exc:
+            raise ParameterError(f"cannot read parameter file {path}: {exc.strerror}") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise ParameterError(f"parameter file {path} is not valid TOML: {exc}") from None
+        params = _from_toml(data, str(path), params)
+    changes = dict(overrides or {})
+    changes.update(kw)
+    return params.replace(**changes)

@@ -1,0 +1,239 @@
+"""Parameter studies: critical speed over 1-D sweeps and n-D grids, in parallel.
+
+Each point of a study is independent, so studies run through :mod:`joblib` (processes by
+default). Any joblib backend works unchanged, including a dask.distributed cluster::
+
+    from dask.distributed import Client
+    import joblib
+    client = Client(...)                      # an existing cluster
+    with joblib.parallel_backend("dask"):
+        table = articss.studies.grid({...})   # same call, same results
+
+Results are :class:`StudyTable` objects (columns of numpy arrays, ``.records()``,
+``.to_csv()``), identical whatever the backend: each point is a pure function of its inputs.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .parameters import Parameters, load_parameters
+
+__all__ = ["StudyTable", "sweep", "grid", "critical_point"]
+
+
+@dataclass(frozen=True)
+class StudyTable:
+    """A tidy table of study results: one row per parameter point.
+
+    Attributes
+    ----------
+    columns : dict of str -> numpy.ndarray
+        Parameter columns first (named by key), then ``critical_speed_kmh`` (NaN when stable
+        throughout), ``frequency_hz``, ``damping_ratio``, ``largest_element``.
+    keys : tuple of str
+        The varied parameter keys.
+    """
+
+    columns: Mapping[str, np.ndarray]
+    keys: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values())))
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def records(self) -> list[dict]:
+        """Rows as dictionaries; NaN becomes None. A 1-D sweep's key is also ``value``."""
+        out = []
+        names = list(self.columns)
+        for i in range(len(self)):
+            row = {}
+            for n in names:
+                v = self.columns[n][i]
+                if isinstance(v, (float, np.floating)):
+                    v = None if np.isnan(v) else float(v)
+                elif isinstance(v, np.str_):
+                    v = str(v) or None
+                row[n] = v
+            if len(self.keys) == 1:
+                row["value"] = row[self.keys[0]]
+            out.append(row)
+        return out
+
+    def to_csv(self, path=None) -> str:
+        """Write (and return) the table as CSV text."""
+        names = list(self.columns)
+        lines = [",".join(names)]
+        for i in range(len(self)):
+            cells = []
+            for n in names:
+                v = self.columns[n][i]
+                cells.append("" if (isinstance(v, float) and np.isnan(v)) else str(v))
+            lines.append(",".join(cells))
+        text = "\n".join(lines) + "\n"
+        if path is not None:
+            with open(path, "w", encoding="utf-8") as fh:
+                fh.write(text)
+        return text
+
+    def grid(self, column: str = "critical_speed_kmh") -> np.ndarray:
+        """For an n-D grid study, ``column`` reshaped to the grid (axes in ``keys`` order)."""
+        shape = [len(np.unique(self.columns[k])) for k in self.keys]
+        return np.asarray(self.columns[column]).reshape(shape)
+
+
+def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
+                   params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
+                   vmax_kmh: float = 600.0, options: Mapping | None = None) -> dict:
+    """Critical speed for one parameter point (a pure function, safe to run anywhere).
+
+    Parameters
+    ----------
+    overrides : Mapping
+        Parameter changes of this point (keys as :meth:`Parameters.replace`).
+    n_cars, model : int, str
+        Articulated consist (ignored when ``blocks`` is given).
+    params : Parameters, optional
+        Base set (default baseline).
+    blocks : sequence, optional
+        Mixed consist blocks, as :func:`articss.mixed`.
+    vmin_kmh, vmax_kmh : float
+        Search range.
+    options : Mapping, optional
+        :class:`articss.LateralOptions` fields.
+
+    Returns
+    -------
+    dict
+        ``critical_speed_kmh`` (None when stable), ``frequency_hz``, ``damping_ratio``,
+        ``largest_element``.
+    """
+    from .consist import articulated, mixed
+    from .lateral import lateral_model
+    from .stability import critical_speed
+
+    p = (params or load_parameters()).replace(**dict(overrides))
+    consist = mixed(blocks, p) if blocks is not None else articulated(n_cars, model, p)
+    res = critical_speed(lateral_model(consist, **dict(options or {})), vmin_kmh=vmin_kmh,
+                         vmax_kmh=vmax_kmh)
+    return {"critical_speed_kmh": res.speed_kmh, "frequency_hz": res.frequency_hz,
+            "damping_ratio": res.damping_ratio, "largest_element": res.largest_element}
+
+
+def _default_jobs(n_points: int) -> int:
+    return max(1, min(n_points, os.cpu_count() or 1))
+
+
+def _run(points: list[dict], n_jobs, progress, backend, **kw) -> list[dict]:
+    if n_jobs is None:
+        n_jobs = _default_jobs(len(points))
+    if n_jobs == 1 or len(points) == 1:
+        out = []
+        for i, pt in enumerate(points):
+            out.append(critical_point(pt, **kw))
+            if progress:
+                progress((i + 1) / len(points))
+        return out
+    import joblib
+
+    parallel = joblib.Parallel(n_jobs=n_jobs, backend=backend, return_as="generator")
+    out = []
+    for i, res in enumerate(parallel(joblib.delayed(critical_point)(pt, **kw) for pt in points)):
+        out.append(res)
+        if progress:
+            progress((i + 1) / len(points))
+    return out
+
+
+def _table(keys: Sequence[str], points: list[dict], results: list[dict]) -> StudyTable:
+    cols: dict[str, np.ndarray] = {}
+    for k in keys:
+        cols[k] = np.array([pt[k] for pt in points], dtype=float)
+    for name in ("critical_speed_kmh", "frequency_hz", "damping_ratio"):
+        cols[name] = np.array([np.nan if r[name] is None else r[name] for r in results], float)
+    cols["largest_element"] = np.array([r["largest_element"] or "" for r in results])
+    return StudyTable(cols, tuple(keys))
+
+
+def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II",
+          params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
+          vmax_kmh: float = 600.0, n_jobs: int | None = None, backend: str | None = None,
+          progress: Callable[[float], None] | None = None, options: Mapping | None = None,
+          linked: Sequence[str] = ()) -> StudyTable:
+    """Critical speed as a function of one parameter.
+
+    Parameters
+    ----------
+    key : str
+        Parameter key (``"conicity"``, ``"c_jtm"``, ``"truck.last.w_app"`` ...).
+    values : sequence of float
+    n_cars, model, params, blocks : see :func:`critical_point`
+    vmin_kmh, vmax_kmh : float
+        Search range, km/h.
+    n_jobs : int, optional
+        Parallel workers; default one per core. 1 runs serially.
+    backend : str, optional
+        joblib backend (default joblib's; ``"dask"`` inside a dask client context).
+    progress : callable, optional
+        Called with the completed fraction.
+    options : Mapping, optional
+        Lateral model options.
+    linked : sequence of str
+        Further keys set to the same value at each point (e.g. ``("c_jtf",)`` with ``c_jtm``
+        to vary both yaw dampers together).
+
+    Returns
+    -------
+    StudyTable
+    """
+    values = [float(v) for v in values]
+    if not values:
+        raise ValueError("values is empty")
+    base = params or load_parameters()
+    base.replace(**{key: values[0]}, **{k: values[0] for k in linked})  # validate early
+    points = [{key: v, **{k: v for k in linked}} for v in values]
+    res = _run(points, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
+               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options)
+    return _table([key, *linked], points, res)
+
+
+def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II",
+         params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
+         vmax_kmh: float = 600.0, n_jobs: int | None = None, backend: str | None = None,
+         progress: Callable[[float], None] | None = None,
+         options: Mapping | None = None) -> StudyTable:
+    """Critical speed over the Cartesian product of several parameter axes.
+
+    Parameters
+    ----------
+    axes : Mapping of str -> sequence of float
+        E.g. ``{"conicity": [...], "c_jtm": [...]}``; the last axis varies fastest.
+    n_cars, model, params, blocks, vmin_kmh, vmax_kmh, n_jobs, backend, progress, options
+        As :func:`sweep`.
+
+    Returns
+    -------
+    StudyTable
+        Use ``.grid()`` for the map as an array.
+    """
+    keys = list(axes)
+    if not keys:
+        raise ValueError("axes is empty")
+    base = params or load_parameters()
+    for k in keys:
+        vals = list(axes[k])
+        if not vals:
+            raise ValueError(f"axis {k!r} is empty")
+        base.replace(**{k: vals[0]})
+    points = [dict(zip(keys, combo, strict=True))
+              for combo in itertools.product(*[[float(v) for v in axes[k]] for k in keys])]
+    res = _run(points, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
+               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options)
+    return _table(keys, points, res)
