@@ -14,6 +14,7 @@ Speeds are m/s in the Python API unless an argument name ends in ``_kmh``.
 from .consist import Consist, ConsistError, articulated, mixed
 from .lateral import LateralModel, LateralOptions, lateral_model
 from .parameters import ParameterError, Parameters, load_parameters
+from .signals import signal_name
 from .stability import (
     CriticalSpeedResult,
     ModalResult,
@@ -23,6 +24,7 @@ from .stability import (
     kinematic_frequency_wheelset,
     modes,
 )
+from .vertical import VerticalModel, dropout_frequencies, vertical_model
 
 __version__ = "0.1.0"
 
@@ -44,4 +46,8 @@ __all__ = [
     "load_parameters",
     "mixed",
     "modes",
+    "signal_name",
+    "VerticalModel",
+    "dropout_frequencies",
+    "vertical_model",
 ]

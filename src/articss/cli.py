@@ -160,11 +160,10 @@ def cmd_modes(args) -> None:
 
     consist = _consist(args)
     if args.vertical:
+        from .cli_vertical import vertical_mode_rows
         from .vertical import vertical_model
 
-        vm = vertical_model(consist)
-        result = vm.modes()
-        items = [m.to_dict() for m in result]
+        items = vertical_mode_rows(vertical_model(consist).modes())
     else:
         result = modes(lateral_model(consist), args.speed_kmh * KMH)
         items = result.to_list()

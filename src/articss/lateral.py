@@ -351,6 +351,8 @@ class LateralModel:
         control.StateSpace
             States ``<label>`` (m or rad) and ``<label>_dot`` (m/s or rad/s); inputs
             ``truckK.yaw_actuator`` (N m); outputs as requested, named like the states.
+            python-control forbids ``.`` in signal names, so every name has ``.`` replaced by
+            ``_`` (``truck3_ws1_y``, ``truck3_yaw_actuator``; see :mod:`articss.signals`).
         """
         import control
 
@@ -358,18 +360,20 @@ class LateralModel:
         n = self.n_dof
         Minv = np.linalg.inv(self.M)
         B = np.vstack([np.zeros((n, len(self.input_names))), Minv @ self.B])
-        states = list(self.dof_labels) + [f"{s}_dot" for s in self.dof_labels]
+        from .signals import signal_names
+
+        states = signal_names(self.dof_labels) + signal_names(f"{s}_dot" for s in self.dof_labels)
         if outputs == "states":
             C = np.eye(2 * n)
             out_names = states
         elif outputs == "positions":
             C = np.hstack([np.eye(n), np.zeros((n, n))])
-            out_names = list(self.dof_labels)
+            out_names = signal_names(self.dof_labels)
         else:
             raise ValueError("outputs must be 'states' or 'positions'")
         D = np.zeros((C.shape[0], B.shape[1]))
-        return control.ss(A, B, C, D, states=states, inputs=list(self.input_names),
-                          outputs=out_names, name=f"lateral_{speed:.3g}mps")
+        return control.ss(A, B, C, D, states=states, inputs=signal_names(self.input_names),
+                          outputs=out_names, name="lateral")
 
     def dof_index(self, label: str) -> int:
         """Matrix index of coordinate ``label`` (ValueError naming close labels if unknown)."""

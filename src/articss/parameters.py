@@ -184,7 +184,9 @@ def _unknown(key: str, valid, where: str) -> ParameterError:
 
 
 def _check_value(key: str, value, rule: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, bool):
+        raise ParameterError(f"parameter {key!r}: {value!r} is not a number")
+    if not isinstance(value, (int, float)):
         try:
             value = float(value)
         except (TypeError, ValueError):

@@ -4,9 +4,11 @@ The analyses see only the canonical first-order form of a model,
 ``A(V) = A0 + A1/V + A2 V`` (see :meth:`first_order`), never how it was assembled.
 
 Critical speed (report §2.3): the lowest speed at which an eigenvalue's real part becomes
-positive. articss scans the spectral abscissa ``alpha(V) = max Re(lambda)`` on a grid, uses the
-exact eigenvalue derivative at each grid point to catch a crossing that rises above zero and
-falls back between two grid points, and then bisects to the requested tolerance.
+positive. articss scans the spectral abscissa ``alpha(V) = max Re(lambda)`` with an adaptive
+step steered by exact eigenvalue derivatives, guards against a crossing that rises above zero
+and falls back between two samples, and refines each crossing by Newton's method
+(``method="dense"`` or ``"sparse"``; ``"scan"`` keeps the original fixed grid and bisection).
+See ``docs/performance.md``.
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ __all__ = [
     "kinematic_frequency_wheelset",
     "kinematic_frequency_truck",
     "KMH",
+    "METHODS",
+    "AUTO_DENSE_MAX_STATES",
 ]
 
 #: m/s per km/h.
@@ -113,9 +117,10 @@ class Mode:
     eigenvalue : complex
         1/s; the member with non-negative imaginary part of a conjugate pair.
     frequency_hz : float
-        Damped natural frequency ``|Im(lambda)| / 2 pi`` (Hz); 0 for a real eigenvalue.
-    natural_frequency_hz : float
-        Undamped natural frequency ``|lambda| / 2 pi`` (Hz).
+        Natural (undamped) frequency ``|lambda| / 2 pi`` (Hz), as the vertical model's modes;
+        at a critical speed (zero damping) it equals the oscillation frequency.
+    damped_frequency_hz : float
+        Damped frequency ``|Im(lambda)| / 2 pi`` (Hz); 0 for a real eigenvalue.
     damping_ratio : float
         ``-Re(lambda) / |lambda|``; negative for an unstable mode.
     shape : numpy.ndarray
@@ -129,7 +134,7 @@ class Mode:
 
     eigenvalue: complex
     frequency_hz: float
-    natural_frequency_hz: float
+    damped_frequency_hz: float
     damping_ratio: float
     shape: np.ndarray = field(repr=False)
     largest_element: str
@@ -143,6 +148,7 @@ class Mode:
         """JSON-ready summary (no shape)."""
         return {
             "frequency_hz": self.frequency_hz,
+            "damped_frequency_hz": self.damped_frequency_hz,
             "damping_ratio": self.damping_ratio,
             "real": float(np.real(self.eigenvalue)),
             "imag": float(np.imag(self.eigenvalue)),
@@ -201,7 +207,7 @@ def _make_mode(lam: complex, vec: np.ndarray, labels) -> Mode:
     shape = x / x[k] if abs(x[k]) > 0 else x
     mag = abs(lam)
     zeta = -lam.real / mag if mag > 0 else 1.0
-    return Mode(complex(lam), abs(lam.imag) / (2 * np.pi), mag / (2 * np.pi), float(zeta), shape,
+    return Mode(complex(lam), mag / (2 * np.pi), abs(lam.imag) / (2 * np.pi), float(zeta), shape,
                 labels[k], tuple(labels))
 
 
@@ -311,6 +317,9 @@ class CriticalSpeedResult:
         ``vmin_kmh`` and is only an upper bound).
     evaluations : int
         Number of eigen-solves used.
+    method : str
+        Method actually used: ``"dense"``, ``"sparse"`` or ``"scan"`` (see
+        :func:`critical_speed`).
     """
 
     speed_kmh: float | None
@@ -323,6 +332,7 @@ class CriticalSpeedResult:
     unstable_ranges_kmh: tuple = ()
     unstable_at_vmin: bool = False
     evaluations: int = 0
+    method: str = ""
 
     @property
     def stable(self) -> bool:
@@ -356,7 +366,291 @@ class CriticalSpeedResult:
             "vmin_kmh": self.vmin_kmh,
             "vmax_kmh": self.vmax_kmh,
             "message": self.message,
+            "method": self.method,
         }
+
+
+#: Methods of :func:`critical_speed`; see ``docs/performance.md``.
+METHODS = ("auto", "dense", "sparse", "scan")
+
+#: ``method="auto"`` uses the dense solver up to this many states, the sparse one above
+#: (dense eigen-solves cost ~n^3: 12 ms at 196 states, ~0.6 s at 900, ~50 s at 3600).
+AUTO_DENSE_MAX_STATES = 1000
+
+# Eigenvalues within this distance (1/s) of the threshold are "watched": their exact speed
+# derivatives steer the adaptive scan and the hidden-crossing guard. A mode further left is
+# assumed not to reach the axis within one maximum step (it would need a slope above
+# _WATCH / step, ~0.025 1/s per km/h at 40 km/h; hunting modes rise at ~0.005-0.01).
+_WATCH = 1.0
+_MIN_WATCHED = 4
+
+
+@dataclass
+class _Sample:
+    """Spectrum summary at one speed: the rightmost eigenvalue and the watched set."""
+
+    v: float                 # km/h
+    alpha: float             # max Re(lambda) (dense: global; sparse: within the window), 1/s
+    lam: np.ndarray          # watched eigenvalues (Im >= 0), complex, 1/s
+    d: np.ndarray            # d Re(lambda)/dV of the watched eigenvalues, 1/s per km/h
+    vec: np.ndarray | None = None  # position part of the rightmost eigenvector
+
+    @property
+    def re(self) -> np.ndarray:
+        return self.lam.real
+
+    @property
+    def d_alpha(self) -> float:
+        return float(self.d[int(np.argmax(self.re))])
+
+
+def _quadratic_derivative(lam, solve, solve_h, M, C, dC, n, rng):
+    """Speed derivative of an eigenvalue of ``(lam^2 M + lam C + K) q = 0``.
+
+    ``solve``/``solve_h`` apply ``Q(lam)^-1`` and ``Q(lam)^-H`` from one factorisation; with
+    ``lam`` accurate to rounding, one inverse-iteration step from a random vector yields the
+    right and left null vectors ``q``, ``p`` (the cheap alternative to a full eigenvector solve).
+    ``d lam/dV = -p^H (lam dC/dV) q / p^H (2 lam M + C) q``.
+    """
+    b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    q = solve(b)
+    q = solve(q / np.linalg.norm(q))
+    p = solve_h(b)
+    p = solve_h(p / np.linalg.norm(p))
+    num = p.conj() @ (lam * (dC @ q))
+    den = p.conj() @ (2 * lam * (M @ q) + C @ q)
+    return -num / den, q
+
+
+class _DenseSpectrum:
+    """Dense back end: all eigenvalues by ``eigvals`` (no eigenvectors), derivatives of the
+    watched ones from an ``n x n`` complex LU of the quadratic matrix (not ``2n x 2n`` eig)."""
+
+    name = "dense"
+
+    def __init__(self, model):
+        self.fo = _fo(model)
+        self.M, self.K = np.asarray(model.M), np.asarray(model.K)
+        self.C0, self.C1, self.C2 = (np.asarray(model.C0), np.asarray(model.C1),
+                                     np.asarray(model.C2))
+        self.n = self.M.shape[0]
+        self.rng = np.random.default_rng(0)  # fixed: results are reproducible
+
+    def __call__(self, vk: float, thr: float) -> _Sample:
+        V = vk * KMH
+        lam = sla.eigvals(self.fo.A(V), overwrite_a=True, check_finite=False)
+        lam = lam[lam.imag >= -1e-9 * (1 + np.abs(lam))]  # one of each conjugate pair
+        alpha = float(lam.real.max())
+        order = np.argsort(-lam.real)
+        keep = order[(lam.real[order] > thr - _WATCH) | (np.arange(len(order)) < _MIN_WATCHED)]
+        watched = lam[keep]
+        C = self.C0 + self.C1 / V + self.C2 * V
+        dC = -self.C1 / V**2 + self.C2
+        d = np.empty(len(watched))
+        vec = None
+        for i, lm in enumerate(watched):
+            Q = lm * lm * self.M + lm * C + self.K
+            lu = sla.lu_factor(Q, check_finite=False)
+            dl, q = _quadratic_derivative(
+                lm, lambda b, lu=lu: sla.lu_solve(lu, b, check_finite=False),
+                lambda b, lu=lu: sla.lu_solve(lu, b, trans=2, check_finite=False),
+                self.M, C, dC, self.n, self.rng)
+            d[i] = dl.real * KMH
+            if i == 0:
+                vec = q
+        return _Sample(vk, alpha, watched, d, vec)
+
+    def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
+        result = modes(model, vk * KMH)
+        return max(result.modes, key=lambda m: m.eigenvalue.real)
+
+
+class _SparseSpectrum:
+    """Sparse back end: shift-invert Arnoldi on the quadratic pencil, never forming M^-1 K.
+
+    The operator ``(F - sigma E)^-1 E`` of the first-order pencil ``E s - F``,
+    ``E = [[I, 0], [0, M]]``, ``F = [[0, I], [-K, -C]]``, is applied through one sparse LU of
+    the ``n x n`` block-tridiagonal matrix ``Q(sigma) = sigma^2 M + sigma C + K`` (cost ~n per
+    solve). Shifts sit just right of the imaginary axis, spaced over the frequency window; the
+    eigenvalues found there are the "watched" set.
+    """
+
+    name = "sparse"
+
+    def __init__(self, model, window_hz=None, k: int = 12):
+        import scipy.sparse as sp
+
+        mats = _sparse_matrices(model)
+        self.M, self.K, self.C0, self.C1, self.C2 = (
+            sp.csc_matrix(mats[t], dtype=complex) for t in ("M", "K0", "C0", "C1", "C2"))
+        self.n = self.M.shape[0]
+        self.k = min(k, 2 * self.n - 2)
+        self.window_hz = window_hz
+        self.rng = np.random.default_rng(0)
+        self.labels = tuple(model.dof_labels)
+        self.truck_kin = _truck_kinematic_factor(model)
+
+    def window(self, V: float) -> tuple[float, float]:
+        """Frequency window (rad/s) searched at speed ``V`` (m/s)."""
+        if self.window_hz is not None:
+            lo, hi = self.window_hz
+            return 2 * np.pi * lo, 2 * np.pi * hi
+        # Hunting and the car-body modes it couples to lie below the rigid-truck kinematic
+        # frequency (baseline: 9.8 rad/s at 320 km/h against 13.3); 1.25x leaves margin.
+        return 0.0, 1.25 * self.truck_kin * V
+
+    def _shift_solve(self, sigma: complex, C):
+        import scipy.sparse.linalg as spla
+
+        lu = spla.splu((sigma * sigma * self.M + sigma * C + self.K).tocsc(),
+                       permc_spec="COLAMD")
+        Cs = (C + sigma * self.M).tocsr()
+        M = self.M.tocsr()
+        n = self.n
+
+        def mv(z):
+            x, y = z[:n], z[n:]
+            a = lu.solve(-(M @ y) - Cs @ x)
+            return np.concatenate([a, x + sigma * a])
+
+        return spla.LinearOperator((2 * n, 2 * n), matvec=mv, dtype=complex)
+
+    def __call__(self, vk: float, thr: float) -> _Sample:
+        import scipy.sparse.linalg as spla
+
+        V = vk * KMH
+        C = self.C0 + self.C1 / V + self.C2 * V
+        dC = -self.C1 / V**2 + self.C2
+        lo, hi = self.window(V)
+        # Shifts 0.5/s right of the axis, spaced so neighbouring search disks overlap.
+        spacing = 1.5
+        omegas = np.arange(lo + spacing / 2, hi + spacing / 2, spacing)
+        found = []
+        for w in omegas:
+            sigma = 0.5 + 1j * w
+            op = self._shift_solve(sigma, C)
+            try:
+                nu = spla.eigs(op, k=self.k, which="LM", tol=1e-9, return_eigenvectors=False,
+                               v0=np.ones(2 * self.n, complex))
+            except spla.ArpackNoConvergence as exc:
+                raise RuntimeError(
+                    f"sparse critical-speed search: ARPACK did not converge at {vk:.1f} km/h, "
+                    f"shift {sigma:.2f}; use method='dense'") from exc
+            found.append(sigma + 1.0 / nu)
+        lam = np.concatenate(found)
+        lam = lam[lam.imag >= -1e-9 * (1 + np.abs(lam))]
+        lam = np.unique(np.round(lam, 9))  # neighbouring shifts find the same eigenvalues
+        if len(lam) == 0:
+            raise RuntimeError(f"sparse search found no eigenvalue at {vk:.1f} km/h")
+        order = np.argsort(-lam.real)
+        lam = lam[order]
+        keep = (lam.real > thr - _WATCH) | (np.arange(len(lam)) < _MIN_WATCHED)
+        # Derivatives cost one sparse LU each: watch the few nearest the threshold only.
+        watched = lam[keep][:3 * _MIN_WATCHED]
+        d = np.empty(len(watched))
+        vec = None
+        for i, lm in enumerate(watched):
+            lu = spla.splu((lm * lm * self.M + lm * C + self.K).tocsc(), permc_spec="COLAMD")
+            dl, q = _quadratic_derivative(lm, lu.solve, lambda b, lu=lu: lu.solve(b, trans="H"),
+                                          self.M, C, dC, self.n, self.rng)
+            d[i] = dl.real * KMH
+            if i == 0:
+                vec = q
+        return _Sample(vk, float(lam.real.max()), watched, d, vec)
+
+    def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
+        return _make_mode(complex(sample.lam[0]), sample.vec, self.labels)
+
+
+def _sparse_matrices(model) -> dict:
+    """CSR matrices ``M, K0, C0, C1, C2`` of a model, without densifying anything."""
+    if hasattr(model, "sparse_matrices"):
+        return model.sparse_matrices()
+    import scipy.sparse as sp
+
+    return {t: sp.csr_matrix(getattr(model, a)) for t, a in
+            (("M", "M"), ("K0", "K"), ("C0", "C0"), ("C1", "C1"), ("C2", "C2"))}
+
+
+def _truck_kinematic_factor(model) -> float:
+    """Largest rigid-truck kinematic frequency per unit speed over the trucks (rad/m)."""
+    best = 0.0
+    for t in model.consist.trucks:
+        v = t.values
+        f = kinematic_frequency_truck(1.0, v["conicity"], v["a"], v["r0"], v["d_f"], v["d_r"],
+                                      v["f11"], v["f33"])
+        best = max(best, 2 * np.pi * float(f))
+    return best
+
+
+def _resolve_method(method: str, model) -> str:
+    """The one place where ``method=`` is resolved (no silent fallbacks elsewhere)."""
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if method != "auto":
+        return method
+    return "dense" if 2 * model.n_dof <= AUTO_DENSE_MAX_STATES else "sparse"
+
+
+def _next_step(s: _Sample, thr: float, step_max: float, tol: float) -> float:
+    """Adaptive scan step (km/h): the tangent of every watched eigenvalue stays on its side of
+    the threshold over the step, so a crossing is bracketed rather than stepped over."""
+    h = step_max
+    if s.alpha <= thr:
+        rising = s.d > 0
+        if rising.any():
+            h = min(h, float(np.min((thr - s.re[rising]) / s.d[rising])) + tol)
+    else:
+        unst = s.re > thr
+        if np.all(s.d[unst] < 0):
+            h = min(h, float(np.max((s.re[unst] - thr) / -s.d[unst])) + tol)
+    return max(h, 2 * tol)
+
+
+def _suspicious(a: _Sample, b: _Sample, thr: float, tol: float) -> bool:
+    """True if a crossing pair may hide between samples of equal stability.
+
+    Exact when each eigenvalue branch is concave (a hump) or convex (a dip) over the interval:
+    a concave branch that rises above the threshold inside has a tangent at one end that does
+    too; a convex dip of every unstable branch below it shows in their tangents likewise.
+    """
+    h = b.v - a.v - tol
+    if h <= tol:
+        return False
+    if a.alpha <= thr and b.alpha <= thr:
+        up = (a.d > 0) & (a.re + a.d * h > thr)
+        down = (b.d < 0) & (b.re - b.d * h > thr)
+        return bool(up.any() or down.any())
+    if a.alpha > thr and b.alpha > thr:
+        ua, ub = a.re > thr, b.re > thr
+        return bool(np.all(a.re[ua] + a.d[ua] * h < thr) or np.all(b.re[ub] - b.d[ub] * h < thr))
+    return False
+
+
+def _newton_root(lo: _Sample, hi: _Sample, f: Callable[[float], _Sample], thr: float,
+                 tol: float) -> tuple[float, _Sample]:
+    """Root of ``alpha(V) = thr`` in a bracket: Newton on the rightmost eigenvalue with its
+    exact derivative, falling back to bisection when a step leaves the bracket."""
+    best = lo if abs(lo.alpha - thr) < abs(hi.alpha - thr) else hi
+    for _ in range(60):
+        d = best.d_alpha
+        x = best.v - (best.alpha - thr) / d if d != 0 else np.nan
+        if np.isfinite(x) and abs(x - best.v) < tol / 10 and lo.v <= x <= hi.v:
+            return float(x), best
+        if hi.v - lo.v <= tol:
+            break
+        if not (np.isfinite(x) and lo.v + tol / 4 < x < hi.v - tol / 4):
+            x = 0.5 * (lo.v + hi.v)
+        s = f(x)
+        if (s.alpha > thr) == (hi.alpha > thr):
+            hi = s
+        else:
+            lo = s
+        best = s
+    # The bracket is narrower than tol: interpolate linearly inside it.
+    fa, fb = lo.alpha - thr, hi.alpha - thr
+    x = lo.v - fa * (hi.v - lo.v) / (fb - fa) if fb != fa else 0.5 * (lo.v + hi.v)
+    return float(x), (lo if abs(fa) < abs(fb) else hi)
 
 
 def critical_speed(
@@ -364,8 +658,10 @@ def critical_speed(
     vmin_kmh: float = 20.0,
     vmax_kmh: float = 600.0,
     tol_kmh: float = 0.01,
-    step_kmh: float = 10.0,
+    step_kmh: float | None = None,
     progress: Callable[[float], None] | None = None,
+    method: str = "auto",
+    window_hz: tuple[float, float] | None = None,
 ) -> CriticalSpeedResult:
     """Lowest speed at which the lateral model becomes unstable (hunting).
 
@@ -375,13 +671,26 @@ def critical_speed(
     vmin_kmh, vmax_kmh : float
         Search range, km/h (0 < vmin < vmax).
     tol_kmh : float
-        Bracket width at which bisection stops, km/h (default 0.01).
-    step_kmh : float
-        Scan grid step, km/h. A rise above zero that falls back between two grid points is
-        still caught: where the exact derivative of the spectral abscissa changes sign from
-        + to - across an interval, its maximum inside is located before moving on.
+        Accuracy of every reported crossing speed, km/h (default 0.01).
+    step_kmh : float, optional
+        ``"scan"``: the fixed grid step (default 10 km/h). ``"dense"``/``"sparse"``: the largest
+        step of the adaptive scan (default 40 km/h); steps shrink so that no watched
+        eigenvalue's tangent crosses the axis within a step.
     progress : callable, optional
         Called with the fraction of the range scanned (0..1).
+    method : {"auto", "dense", "sparse", "scan"}
+        ``"dense"``: adaptive scan with a dense eigenvalue solve (eigenvalues only) per speed,
+        exact eigenvalue derivatives from an ``n x n`` LU of the quadratic matrix, a
+        tangent guard for hidden crossings and Newton refinement; the spectral abscissa is
+        global. ``"sparse"``: the same scan, with shift-invert Arnoldi on the sparse quadratic
+        pencil in the frequency window ``window_hz`` (cost ~linear in the number of cars;
+        modes outside the window are not seen). ``"scan"``: the original fixed-grid scan with
+        full left/right eigenvector solves and bisection (reference). ``"auto"`` (default):
+        ``"dense"`` up to :data:`AUTO_DENSE_MAX_STATES` states, else ``"sparse"``; the method
+        used is recorded in the result.
+    window_hz : (float, float), optional
+        ``"sparse"`` only: frequency window (Hz) searched. Default: 0 to 1.25 times the largest
+        rigid-truck kinematic frequency at each speed.
 
     Returns
     -------
@@ -391,15 +700,92 @@ def critical_speed(
     Raises
     ------
     ValueError
-        For a non-positive, non-finite or empty speed range or tolerance.
+        For a non-positive, non-finite or empty speed range or tolerance, an unknown method,
+        or ``window_hz`` with a method other than ``"sparse"``.
+    RuntimeError
+        If the sparse eigen-solver does not converge (use ``method="dense"``).
     """
     model = _as_model(model_or_consist)
     for name, val in (("vmin_kmh", vmin_kmh), ("vmax_kmh", vmax_kmh), ("tol_kmh", tol_kmh),
-                      ("step_kmh", step_kmh)):
+                      ("step_kmh", 1.0 if step_kmh is None else step_kmh)):
         if not np.isfinite(val) or val <= 0:
             raise ValueError(f"{name} must be finite and > 0, got {val!r}")
     if vmax_kmh <= vmin_kmh:
         raise ValueError(f"vmax_kmh ({vmax_kmh}) must exceed vmin_kmh ({vmin_kmh})")
+    resolved = _resolve_method(method, model)
+    if window_hz is not None and resolved != "sparse":
+        raise ValueError(f"window_hz applies to method='sparse' only (resolved {resolved!r})")
+    if resolved == "scan":
+        return _critical_speed_scan(model, vmin_kmh, vmax_kmh, tol_kmh,
+                                    10.0 if step_kmh is None else step_kmh, progress)
+    step_max = 40.0 if step_kmh is None else float(step_kmh)
+    engine = _DenseSpectrum(model) if resolved == "dense" else _SparseSpectrum(model, window_hz)
+    thr = _RE_TOL
+    count = [0]
+    cache: dict[float, _Sample] = {}
+
+    def f(vk: float) -> _Sample:
+        vk = float(vk)
+        if vk not in cache:
+            count[0] += 1
+            with _blas_limits():
+                cache[vk] = engine(vk, thr)
+        return cache[vk]
+
+    # 1. adaptive scan
+    samples = [f(vmin_kmh)]
+    while samples[-1].v < vmax_kmh:
+        s = samples[-1]
+        vn = min(vmax_kmh, s.v + _next_step(s, thr, step_max, tol_kmh))
+        if vmax_kmh - vn < tol_kmh:
+            vn = vmax_kmh
+        samples.append(f(vn))
+        if progress is not None:
+            progress((vn - vmin_kmh) / (vmax_kmh - vmin_kmh))
+    # 2. guard: subdivide intervals that may hide a crossing pair
+    out = [samples[0]]
+    stack = list(reversed(list(zip(samples[:-1], samples[1:], strict=True))))
+    while stack:
+        a, b = stack.pop()
+        if _suspicious(a, b, thr, tol_kmh):
+            m = f(0.5 * (a.v + b.v))
+            stack.append((m, b))
+            stack.append((a, m))
+        else:
+            out.append(b)
+    # 3. every sign change, refined by Newton
+    crossings = []
+    for a, b in zip(out[:-1], out[1:], strict=True):
+        if (a.alpha > thr) != (b.alpha > thr):
+            v, s = _newton_root(a, b, f, thr, tol_kmh)
+            crossings.append((v, b.alpha > thr, s))
+    at_vmin = out[0].alpha > thr
+    ranges = []
+    start = vmin_kmh if at_vmin else None
+    for v, rising, _ in crossings:
+        if rising:
+            start = v
+        elif start is not None:
+            ranges.append((float(start), float(v)))
+            start = None
+    if start is not None:
+        ranges.append((float(start), None))
+    if not ranges:
+        return CriticalSpeedResult(None, None, None, None, None, vmin_kmh, vmax_kmh, (), False,
+                                   count[0], engine.name)
+    v_crit = ranges[0][0]
+    sample = out[0] if at_vmin else next(s for v, r, s in crossings if r and v == v_crit)
+    if resolved == "sparse":
+        sample = f(v_crit)
+    with _blas_limits():
+        crit = engine.final_mode(model, v_crit, sample)
+    return CriticalSpeedResult(float(v_crit), crit.frequency_hz, crit.damping_ratio,
+                               crit.largest_element, crit, vmin_kmh, vmax_kmh, tuple(ranges),
+                               at_vmin, count[0] + 1, engine.name)
+
+
+def _critical_speed_scan(model, vmin_kmh, vmax_kmh, tol_kmh, step_kmh, progress):
+    """The original fixed-grid scan (``method="scan"``), kept as the reference."""
     count = [0]
 
     def alpha(vk, deriv=False):
@@ -455,14 +841,14 @@ def critical_speed(
 
     if not ranges:
         return CriticalSpeedResult(None, None, None, None, None, vmin_kmh, vmax_kmh, (), False,
-                                   count[0])
+                                   count[0], "scan")
     v_crit = ranges[0][0]
     at_vmin = unstable(vals[0][0])
     result = modes(model, v_crit * KMH)
     crit = max(result.modes, key=lambda m: m.eigenvalue.real)
     return CriticalSpeedResult(float(v_crit), crit.frequency_hz, crit.damping_ratio,
                                crit.largest_element, crit, vmin_kmh, vmax_kmh, tuple(ranges),
-                               at_vmin, count[0] + 1)
+                               at_vmin, count[0] + 1, "scan")
 
 
 def kinematic_frequency_wheelset(speed, conicity: float, a: float, r0: float):

@@ -1,0 +1,500 @@
+"""Response analyses of the vertical model: PSD, RMS, H2 norms, discrete and random time histories.
+
+Frequency-domain results use the exact delays of :meth:`VerticalModel.frequency_response`;
+:func:`h2_rms` uses the per-gap Padé state space (a finite-dimensional check of the spectral
+integral, and the form a controller design needs). Time histories simulate the delay-free
+multi-input state space, each wheelset driven by the track profile shifted by its own
+position, so the delays are exact there too.
+
+Units: PSDs one-sided per Hz (see :mod:`articss.ride`), speeds m/s, RMS in output units
+(m/s² for ``_acc`` outputs).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from .ride import rms_from_psd, third_octave_rms
+from .vertical import VerticalModel, _check_speed, signal_name
+
+__all__ = [
+    "ResponsePSD",
+    "response_psd",
+    "rms",
+    "consist_rms",
+    "third_octave_response",
+    "h2_rms",
+    "TimeResponse",
+    "discrete_response",
+    "random_response",
+]
+
+
+@dataclass(frozen=True)
+class ResponsePSD:
+    """Output PSDs of a vertical model on a track spectrum.
+
+    Attributes
+    ----------
+    frequencies_hz : numpy.ndarray
+        Frequency grid (Hz).
+    outputs : tuple of str
+        Output names.
+    psd : numpy.ndarray
+        ``(n_outputs, n_f)`` one-sided PSDs per Hz (output units²/Hz).
+    speed : float
+        m/s.
+    """
+
+    frequencies_hz: np.ndarray
+    outputs: tuple[str, ...]
+    psd: np.ndarray
+    speed: float
+
+    def rms(self, band=(0.0, 50.0)) -> dict[str, float]:
+        """RMS of each output over a band.
+
+        Parameters
+        ----------
+        band : (float, float)
+            Hz; default 0-50 Hz as the report.
+
+        Returns
+        -------
+        dict
+            ``{output: rms}`` in output units.
+        """
+        vals = rms_from_psd(self.frequencies_hz, self.psd, band)
+        return dict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
+
+    def third_octave(self, fmin: float = 0.5, fmax: float = 50.0):
+        """One-third octave RMS of each output.
+
+        Parameters
+        ----------
+        fmin, fmax : float
+            Range of band centres (Hz).
+
+        Returns
+        -------
+        articss.ride.ThirdOctaveRMS
+            ``rms[i, band]`` for output ``i``.
+        """
+        return third_octave_rms(self.frequencies_hz, self.psd, fmin, fmax, outside="zero")
+
+
+def _grid(frequencies_hz) -> np.ndarray:
+    f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if f.ndim != 1 or f.size < 2 or not np.all(np.isfinite(f)) or np.any(f < 0) or np.any(
+            np.diff(f) <= 0):
+        raise ValueError("frequencies_hz must be a finite, increasing 1-D grid (Hz) >= 0")
+    return f
+
+
+def response_psd(model: VerticalModel, speed: float, spectrum, frequencies_hz,
+                 outputs=None) -> ResponsePSD:
+    """Output PSDs ``|H(f)|² S_track(f)`` with exact delays.
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        Forward speed (m/s), > 0.
+    spectrum : articss.track.TrackSpectrum
+        Track vertical profile spectrum (``temporal_hz``, m²/Hz).
+    frequencies_hz : array_like
+        Increasing grid (Hz), >= 0.
+    outputs : str or sequence of str, optional
+        Output names (default all displacement outputs).
+
+    Returns
+    -------
+    ResponsePSD
+    """
+    v = _check_speed(speed)
+    f = _grid(frequencies_hz)
+    frd = model.frequency_response(v, f, outputs)
+    H = frd.frdata[:, 0, :]
+    names, _, orders = model._resolve_outputs(outputs)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.asarray(spectrum.temporal_hz(f, v), dtype=float)
+        psd = np.abs(H) ** 2 * s[None, :]
+    bad = ~np.isfinite(psd)
+    if np.any(bad):
+        # A spectrum with a pole at f = 0 (FRA) times a derivative output (|H| ~ f^order):
+        # the product vanishes at f = 0 for order >= 1; displacement PSDs are genuinely infinite.
+        fix = bad & (f[None, :] == 0) & (orders[:, None] >= 1)
+        if np.any(bad & ~fix):
+            raise ValueError("output PSD is infinite (spectrum pole at f = 0 for a displacement "
+                             "output); start the grid above 0 Hz")
+        psd = np.where(fix, 0.0, psd)
+    return ResponsePSD(f, tuple(names), psd, v)
+
+
+def rms(model: VerticalModel, speed: float, spectrum, outputs=None, band=(0.0, 50.0),
+        n_points: int = 5001) -> dict[str, float]:
+    """RMS of outputs on a random track over a frequency band (exact delays).
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        m/s.
+    spectrum : articss.track.TrackSpectrum
+        Track spectrum.
+    outputs : str or sequence of str, optional
+        Output names.
+    band : (float, float)
+        Hz; default 0-50 Hz (the report's Figures 3-19..3-21).
+    n_points : int
+        Points of the linear integration grid over the band (default 0.01 Hz spacing on
+        0-50 Hz: the body resonances are ~0.6 Hz wide).
+
+    Returns
+    -------
+    dict
+        ``{output: rms}``.
+    """
+    lo, hi = float(band[0]), float(band[1])
+    if not (0 <= lo < hi) or not np.isfinite(hi):
+        raise ValueError("band must satisfy 0 <= fmin < fmax < inf")
+    f = np.linspace(lo, hi, int(n_points))
+    return response_psd(model, speed, spectrum, f, outputs).rms((lo, hi))
+
+
+def consist_rms(model: VerticalModel, speed: float, spectrum, band=(0.0, 50.0),
+                n_points: int = 5001) -> dict[str, dict[str, float]]:
+    """Per-car and per-joint RMS accelerations (report Figures 3-19..3-21).
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        m/s.
+    spectrum : articss.track.TrackSpectrum
+        Track spectrum.
+    band : (float, float)
+        Hz.
+    n_points : int
+        Integration grid points.
+
+    Returns
+    -------
+    dict
+        ``{"bounce": {car: m/s²}, "pitch": {car: rad/s²}, "joint": {joint: m/s²}}``.
+    """
+    cars = [c.name for c in model.consist.cars]
+    joints = [j.name for j in model.consist.joints]
+    outs = ([f"{c}.z_acc" for c in cars] + [f"{c}.pitch_acc" for c in cars]
+            + [f"{j}.z_acc" for j in joints])
+    r = rms(model, speed, spectrum, outs, band, n_points)
+    return {"bounce": {c: r[f"{c}.z_acc"] for c in cars},
+            "pitch": {c: r[f"{c}.pitch_acc"] for c in cars},
+            "joint": {j: r[f"{j}.z_acc"] for j in joints}}
+
+
+def third_octave_response(model: VerticalModel, speed: float, spectrum, outputs,
+                          fmin: float = 0.5, fmax: float = 50.0, n_points: int = 10001):
+    """One-third octave RMS of outputs (report Figures 3-22..3-25).
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        m/s.
+    spectrum : articss.track.TrackSpectrum
+        Track spectrum.
+    outputs : str or sequence of str
+        Output names (accelerations for comparison with ISO 2631 boundaries).
+    fmin, fmax : float
+        Band centre range (Hz).
+    n_points : int
+        Linear grid points from 0 to 1.2 fmax.
+
+    Returns
+    -------
+    articss.ride.ThirdOctaveRMS
+        ``rms[i, band]`` for output ``i``.
+    """
+    f = np.linspace(0.0, 1.2 * fmax, int(n_points))
+    return response_psd(model, speed, spectrum, f, outputs).third_octave(fmin, fmax)
+
+
+def h2_rms(model: VerticalModel, speed: float, spectrum, outputs, order: int = 6,
+           weighting: str | None = None, method: str = "gramian") -> dict[str, float]:
+    """RMS as an H2 norm: (shaping filter) x (per-gap Padé consist) [x ISO weighting].
+
+    The track shaping filter is driven by unit-intensity white noise, so the H2 norm of each
+    output is its RMS over all frequencies (not band-limited).
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        m/s.
+    spectrum : articss.track.TrackSpectrum
+        Track spectrum with a rational ``shaping_filter(speed)``.
+    outputs : str or sequence of str
+        Output names.
+    order : int
+        Padé order per gap, >= 1.
+    weighting : {None, "Wk", "Wb", ...}
+        ISO weighting (:func:`articss.ride.iso_weighting`) applied to every output.
+    method : {"gramian", "control"}
+        ``"gramian"`` (default): one controllability-Gramian Lyapunov solve shared by all
+        outputs, ``rms_i = sqrt(C_i P C_i^T)``. ``"control"``: ``control.norm(sys_i, 2)`` per
+        output (same numbers, one Lyapunov solve per output: slower). Both are checked for
+        finiteness, since ``control.norm`` returns ``inf`` with only a warning when the system
+        has a direct feedthrough or a pole on the imaginary axis.
+
+    Returns
+    -------
+    dict
+        ``{output: rms}``.
+
+    Raises
+    ------
+    ValueError
+        The norm is infinite: a direct feedthrough, a pole on or right of the imaginary axis
+        (e.g. an FRA spectrum, whose filter has a pole at s = 0), or a bad argument.
+    """
+    import warnings
+
+    from scipy.linalg import solve_continuous_lyapunov
+
+    v = _check_speed(speed)
+    names, _, _ = model._resolve_outputs(outputs)
+    sys = model.state_space(v, delay="pade", order=order, outputs=names,
+                            prefilter=spectrum.shaping_filter(v))
+    if weighting is not None:
+        from .ride import iso_weighting
+
+        W = iso_weighting(weighting)
+        blocks = [_series(control.ss(sys.A, sys.B, sys.C[i:i + 1], sys.D[i:i + 1]), W)
+                  for i in range(len(names))]
+    else:
+        blocks = [control.ss(sys.A, sys.B, sys.C[i:i + 1], sys.D[i:i + 1])
+                  for i in range(len(names))]
+    for name, b in zip(names, blocks, strict=True):
+        if np.any(np.asarray(b.D) != 0):
+            raise ValueError(f"{name}: direct feedthrough, the H2 norm is infinite")
+    out = {}
+    if method == "control":
+        for name, b in zip(names, blocks, strict=True):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                out[name] = float(control.norm(b, 2))
+    elif method == "gramian":
+        if weighting is None:
+            groups = [(np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C), names)]
+        else:  # the weighting adds states per output: one Gramian per output
+            groups = [(np.asarray(b.A), np.asarray(b.B), np.asarray(b.C), [nm])
+                      for nm, b in zip(names, blocks, strict=True)]
+        for A, B, C, nms in groups:
+            lam = np.linalg.eigvals(A)
+            if lam.size and np.max(lam.real) >= -1e-9 * max(1.0, np.abs(lam).max()):
+                raise ValueError("H2 norm is infinite: the system has a pole on or right of "
+                                 "the imaginary axis (e.g. an FRA spectrum's pole at s = 0)")
+            P = solve_continuous_lyapunov(A, -B @ B.T)
+            for i, nm in enumerate(nms):
+                out[nm] = float(np.sqrt(max(C[i] @ P @ C[i], 0.0)))
+    else:
+        raise ValueError(f"method must be 'gramian' or 'control', got {method!r}")
+    for name, val in out.items():
+        if not np.isfinite(val):
+            raise ValueError(f"{name}: H2 norm is not finite (pole on the imaginary axis?)")
+    return out
+
+
+def _series(first, second):
+    """``second(first(u))`` for SISO state-space systems, as matrices (names not needed)."""
+    A1, B1, C1, D1 = (np.asarray(m) for m in (first.A, first.B, first.C, first.D))
+    A2, B2, C2, D2 = (np.asarray(m) for m in (second.A, second.B, second.C, second.D))
+    n1, n2 = A1.shape[0], A2.shape[0]
+    A = np.zeros((n1 + n2, n1 + n2))
+    A[:n1, :n1], A[n1:, :n1], A[n1:, n1:] = A1, B2 @ C1, A2
+    return control.ss(A, np.vstack([B1, B2 @ D1]), np.hstack([D2 @ C1, C2]), D2 @ D1)
+
+
+# ---------------------------------------------------------------------- time domain
+@dataclass(frozen=True)
+class TimeResponse:
+    """Time history of named outputs.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Time (s).
+    outputs : tuple of str
+        Output names.
+    y : numpy.ndarray
+        ``(n_outputs, n_t)`` in output units.
+    inputs : numpy.ndarray
+        ``(n_wheelsets, n_t)`` wheelset displacements (m).
+    """
+
+    t: np.ndarray
+    outputs: tuple[str, ...]
+    y: np.ndarray
+    inputs: np.ndarray
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        alias = {signal_name(n): i for i, n in enumerate(self.outputs)}
+        alias.update({n: i for i, n in enumerate(self.outputs)})
+        if name not in alias:
+            raise KeyError(f"no output {name!r}; outputs: {self.outputs}")
+        return self.y[alias[name]]
+
+    def rms(self, t_start: float = 0.0) -> dict[str, float]:
+        """RMS of each output from ``t_start`` on (s).
+
+        Parameters
+        ----------
+        t_start : float
+            Start of the averaging window (s).
+
+        Returns
+        -------
+        dict
+        """
+        sel = self.t >= t_start
+        return dict(zip(self.outputs, np.sqrt(np.mean(self.y[:, sel] ** 2, axis=1)).tolist(),
+                        strict=True))
+
+
+def _simulate(model: VerticalModel, t: np.ndarray, u: np.ndarray, outputs) -> TimeResponse:
+    """Simulate the delay-free multi-input form with wheelset inputs ``u`` (n_ws, n_t)."""
+    names, rows, orders = model._resolve_outputs(outputs)
+    n = model.n_dof
+    lab = list(model.dof_labels)
+    sys = model.state_space(outputs=lab)  # outputs q; states [q, q' - M^-1 D u]
+    res = control.forced_response(sys, t, u, return_states=True)
+    x = np.asarray(res.states)
+    Mi = model._minv
+    q = x[:n]
+    qd = x[n:] + Mi @ model.D @ u
+    # q'' from the equations of motion; u' by finite differences of the sampled input (the
+    # truck accelerations see the wheelset velocity through the primary dampers).
+    ud = np.gradient(u, t, axis=1)
+    qdd = Mi @ (model.E @ u + model.D @ ud - model.C @ qd - model.K @ q)
+    y = np.empty((len(names), t.size))
+    for i, (r, o) in enumerate(zip(rows, orders, strict=True)):
+        y[i] = r @ (q, qd, qdd)[o]
+    return TimeResponse(t, tuple(names), y, u)
+
+
+def _time_grid(t) -> np.ndarray:
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
+        raise ValueError("t must be a finite 1-D time grid (s)")
+    dt = np.diff(t)
+    if np.any(dt <= 0) or not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
+        raise ValueError("t must be increasing and equally spaced")
+    return t
+
+
+def discrete_response(model: VerticalModel, speed: float, irregularity, t,
+                      outputs=None) -> TimeResponse:
+    """Response to a discrete irregularity (eq. 3-25..3-27) with exact delays.
+
+    Wheelset ``k`` sees ``irregularity.profile(V t - x_k)``: the same profile, later by its
+    distance ``x_k`` behind the leading wheelset.
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        m/s.
+    irregularity : articss.track.DiscreteIrregularity
+        Anything with ``profile(x)`` (m).
+    t : array_like
+        Equally spaced time grid (s); the leading wheelset is at ``x = V t``.
+    outputs : str or sequence of str, optional
+        Output names.
+
+    Returns
+    -------
+    TimeResponse
+    """
+    v = _check_speed(speed)
+    t = _time_grid(t)
+    x = v * t[None, :] - model.wheelset_positions[:, None]
+    u = np.asarray(irregularity.profile(x), dtype=float).reshape(x.shape)
+    return _simulate(model, t, u, outputs)
+
+
+def random_response(model: VerticalModel, speed: float, spectrum, duration: float,
+                    seed=None, *, dt: float = 0.005, warmup: float = 10.0, outputs=None,
+                    amplitudes: str = "rayleigh", wavelength_min: float | None = None,
+                    wavelength_max: float | None = None) -> TimeResponse:
+    """Response to a synthesised random track profile (exact delays).
+
+    The profile (:func:`articss.track.random_profile`) is periodic with period
+    ``V * duration``; the wheelset inputs are its exact (trigonometric) shifts by the wheelset
+    positions. The simulation runs ``warmup + duration`` seconds so that the window after the
+    warm-up covers exactly one period in steady state.
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        m/s.
+    spectrum : articss.track.TrackSpectrum
+        Track spectrum.
+    duration : float
+        Length of the analysed window (s), > 0.
+    seed : int or numpy.random.Generator, optional
+        Random source.
+    dt : float
+        Time step (s); the profile spacing is ``V dt`` (so its shortest wavelength is
+        ``2 V dt``).
+    warmup : float
+        Settling time before the window (s), >= 0.
+    outputs : str or sequence of str, optional
+        Output names.
+    amplitudes : {"rayleigh", "deterministic"}
+        See :func:`articss.track.random_profile`.
+    wavelength_min, wavelength_max : float, optional
+        Band of the profile (m).
+
+    Returns
+    -------
+    TimeResponse
+        Covers the window only (``t`` from 0 to ``duration``).
+    """
+    from .track import random_profile
+
+    v = _check_speed(speed)
+    for name, val, lo in (("duration", duration, 0.0), ("dt", dt, 0.0)):
+        if not np.isfinite(val) or val <= lo:
+            raise ValueError(f"{name} must be finite and > 0, got {val!r}")
+    if not np.isfinite(warmup) or warmup < 0:
+        raise ValueError("warmup must be finite and >= 0")
+    n = int(round(duration / dt))
+    dx = v * dt
+    _, z = random_profile(spectrum, n * dx, dx, seed, amplitudes=amplitudes,
+                          wavelength_min=wavelength_min, wavelength_max=wavelength_max)
+    n_warm = int(round(warmup / dt))
+    total = n_warm + n
+    # Periodic, band-limited profile: shifting by x_k is exact in the Fourier domain.
+    Z = np.fft.rfft(z)
+    omega = 2 * np.pi * np.fft.rfftfreq(n, dx)
+    u = np.empty((model.n_inputs, total))
+    idx = np.arange(total) % n
+    for k, xk in enumerate(model.wheelset_positions):
+        uk = np.fft.irfft(Z * np.exp(-1j * omega * xk), n=n)
+        u[k] = uk[idx]
+    t = np.arange(total) * dt
+    res = _simulate(model, t, u, outputs)
+    sel = slice(n_warm, total)
+    return TimeResponse(t[sel] - t[n_warm], res.outputs, res.y[:, sel], res.inputs[:, sel])

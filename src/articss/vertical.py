@@ -1,0 +1,1078 @@
+"""Vertical (bounce and pitch) forced-response model of articulated consists (report chapter 3).
+
+Coordinates (report Table 3-2, 3(n+1) for an articulated set of n cars): the vertical
+displacement of every joint ``jointK.z`` (car bodies follow from their two joints, eq. 3-1),
+then the bounce ``truckK.z`` of every truck, then the pitch ``truckK.pitch`` of every truck.
+Conventional vehicles of a mixed consist add their body bounce and pitch ``convK.z``,
+``convK.pitch`` after the joints.
+
+Sign convention: z up (m), pitch positive nose up (rad); a point ``x`` ahead of a body's cg
+moves by ``z + x*pitch`` (so the front joint of a car is ``z_cg + s_f*pitch``, as eq. 3-7).
+
+Wheelsets follow the track; the wheelset displacements ``u`` are the inputs and enter through
+the primary springs and dampers (eq. 3-13)::
+
+    M q'' + C q' + K q = D u' + E u,    u_k(t) = z_track(t - tau_k),  tau_k = x_k / V
+
+M, C, K, D, E are speed-independent; speed enters through the delays only. Everything is
+assembled element by element with :class:`articss.assembly.Assembler` (bodies are rows, each
+spring/damper adds ``k J^T J``), which avoids the errata of the printed eq. 3-4..3-14
+(``docs/vertical.md`` lists them).
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from .assembly import Assembler, check_finite, combine
+from .consist import Consist, _end_offset
+from .delays import delay_cascade_matrices
+
+__all__ = [
+    "VerticalOptions",
+    "VerticalModel",
+    "vertical_model",
+    "vertical_dof_labels",
+    "signal_name",
+    "Mode",
+    "ModalTable",
+    "Dropout",
+    "dropout_frequencies",
+    "find_dropouts",
+    "detected_dropouts",
+]
+
+
+@dataclass(frozen=True)
+class VerticalOptions:
+    """Modelling choices where the report is silent, damaged or mistaken (docs/vertical.md).
+
+    Attributes
+    ----------
+    primary : {"box", "wheelset"}
+        ``"box"`` (default): ``k_pz``, ``c_pz`` are per axle box, two boxes per wheelset, so
+        each wheelset acts on its truck through ``2 k_pz`` and ``2 c_pz`` (as the lateral model
+        and the ``2 k_pz b^2`` roll term of eq. 2-7). ``"wheelset"``: one ``k_pz``, ``c_pz``
+        per wheelset, as eq. 3-11 is printed.
+    secondary_per_end : int
+        Secondary springs/dampers ``k_sz``, ``c_sz`` per car end (per side of a truck):
+        2 (default, left and right at ``+-p``; the ``2*k_szr`` of eq. 3-7, the ``2 k_sz p^2`` of
+        the roll equations) or 1 (eq. 3-11 as printed).
+    secondary_lever : {"geometric", "printed"}
+        Where the secondary springs act on the car body. ``"geometric"`` (default): directly
+        above their seat on the truck, ``a_tf`` ahead / ``a_tr`` behind the truck centre, i.e.
+        ``s_r - a_tf`` behind / ``s_f - a_tr`` ahead of the car cg. ``"printed"``: at the
+        printed ``c_r`` behind / ``c_f`` ahead of the cg (0.36 m in Table 2-2), which puts the
+        springs under the middle of the car and leaves its pitch nearly unsupported.
+    end_truck : {"centre", "report"}
+        Model II conventional end trucks. ``"centre"`` (default): the end car rests on the
+        end truck conventionally, ``secondary_per_end`` springs ``k_sz_end`` at the truck
+        centre, under the car's end point (``s_end`` from its cg); §2.4 places the end
+        connection "in the transverse plane of the cg of the truck frame". ``"report"``: the
+        shared-truck arrangement of eq. 3-11 with only the car-side springs present (at
+        ``a_tr``/``a_tf`` off centre), which loads the end truck in pitch.
+    """
+
+    primary: str = "box"
+    secondary_per_end: int = 2
+    secondary_lever: str = "geometric"
+    end_truck: str = "centre"
+
+    def __post_init__(self):
+        if self.primary not in ("box", "wheelset"):
+            raise ValueError("primary must be 'box' or 'wheelset'")
+        if self.secondary_per_end not in (1, 2):
+            raise ValueError("secondary_per_end must be 1 or 2")
+        if self.secondary_lever not in ("geometric", "printed"):
+            raise ValueError("secondary_lever must be 'geometric' or 'printed'")
+        if self.end_truck not in ("centre", "report"):
+            raise ValueError("end_truck must be 'centre' or 'report'")
+
+
+def vertical_dof_labels(consist: Consist) -> tuple[str, ...]:
+    """Vertical coordinate labels of ``consist`` in matrix order (report Table 3-2).
+
+    Parameters
+    ----------
+    consist : Consist
+        The consist.
+
+    Returns
+    -------
+    tuple of str
+        ``jointK.z`` for every joint, ``convK.z``, ``convK.pitch`` for every conventional
+        vehicle, ``truckK.z`` for every truck, then ``truckK.pitch`` for every truck.
+    """
+    labels = [f"{j.name}.z" for j in consist.joints]
+    for c in consist.cars:
+        if c.kind == "conventional":
+            labels += [f"{c.name}.z", f"{c.name}.pitch"]
+    labels += [f"{t.name}.z" for t in consist.trucks]
+    labels += [f"{t.name}.pitch" for t in consist.trucks]
+    return tuple(labels)
+
+
+class _Body:
+    """Rows of a rigid body's bounce and pitch; ``point(x)`` is the point ``x`` ahead of cg."""
+
+    def __init__(self, z: dict, pitch: dict):
+        self.z, self.pitch = z, pitch
+
+    def point(self, x: float = 0.0) -> dict:
+        return combine((1.0, self.z), (x, self.pitch))
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One vibration mode (one of a complex-conjugate pair, or a real mode).
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Undamped natural frequency ``|lambda|/(2 pi)`` (Hz).
+    damping_ratio : float
+        ``-Re(lambda)/|lambda|``.
+    eigenvalue : complex
+        ``lambda`` (1/s).
+    largest : str
+        Label of the coordinate with the largest element.
+    shape : numpy.ndarray
+        Complex mode shape over the coordinates, largest element ``1 ∠ 0``.
+    """
+
+    frequency_hz: float
+    damping_ratio: float
+    eigenvalue: complex
+    largest: str
+    shape: np.ndarray
+
+
+@dataclass(frozen=True)
+class ModalTable:
+    """Modes of a vertical model, least damped first.
+
+    Attributes
+    ----------
+    modes : tuple of Mode
+        Least damped first.
+    labels : tuple of str
+        Coordinate labels of the mode shapes.
+    """
+
+    modes: tuple[Mode, ...]
+    labels: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return len(self.modes)
+
+    def __getitem__(self, i) -> Mode:
+        return self.modes[i]
+
+    def __iter__(self):
+        return iter(self.modes)
+
+    def body_modes(self) -> tuple[Mode, ...]:
+        """Modes whose largest element is a joint or a conventional body (car-body modes).
+
+        Returns
+        -------
+        tuple of Mode
+        """
+        return tuple(m for m in self.modes if m.largest.startswith(("joint", "conv")))
+
+    def to_rows(self) -> list[dict]:
+        """Rows ``{frequency_hz, damping_ratio, largest}`` (for printing or CSV).
+
+        Returns
+        -------
+        list of dict
+        """
+        return [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
+                 "largest": m.largest} for m in self.modes]
+
+    def plot(self, index: int = 0, model=None, ax=None):
+        """Plot mode ``index`` in the style of the report's Figures 3-3..3-5.
+
+        Parameters
+        ----------
+        index : int
+            Mode number in this table.
+        model : VerticalModel
+            Needed for the joint positions.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on.
+
+        Returns
+        -------
+        fig, ax
+        """
+        from .plotting_vertical import plot_vertical_mode
+
+        if model is None:
+            raise ValueError("plot needs the model (joint positions)")
+        return plot_vertical_mode(model, self.modes[index], ax=ax)
+
+
+class VerticalModel:
+    """Assembled vertical model of a consist.
+
+    Build with :func:`vertical_model`.
+
+    Attributes
+    ----------
+    consist : Consist
+    options : VerticalOptions
+    dof_labels : tuple of str
+        Coordinate labels, matrix order.
+    M, C, K : numpy.ndarray
+        Mass (kg, kg m), damping (N s/m ...) and stiffness (N/m ...) matrices.
+    D, E : numpy.ndarray
+        ``n x n_ws`` input matrices of the wheelset velocities and displacements (eq. 3-13).
+    input_names : tuple of str
+        ``wsK.z``, K = 1..2·(number of trucks), front to rear.
+    wheelset_positions : numpy.ndarray
+        Distance (m) of each wheelset behind the leading one.
+    output_names : tuple of str
+        Every named output: coordinates, ``carK.z``, ``carK.pitch``, extra points, and each
+        with ``_vel`` (m/s, rad/s) and ``_acc`` (m/s², rad/s²) suffixes.
+    """
+
+    def __init__(self, consist: Consist, options: VerticalOptions | None = None,
+                 extra_points: Mapping[str, tuple[int, float]] | None = None):
+        self.consist = consist
+        self.options = options or VerticalOptions()
+        self.dof_labels = vertical_dof_labels(consist)
+        asm = Assembler(self.dof_labels)
+        self._asm = asm
+        self._bodies = self._make_bodies(asm)
+        self.wheelset_positions = consist.wheelset_positions()
+        n_ws = len(self.wheelset_positions)
+        self.input_names = tuple(f"ws{k + 1}.z" for k in range(n_ws))
+        self.D = np.zeros((asm.n, n_ws))
+        self.E = np.zeros((asm.n, n_ws))
+        self._assemble(asm)
+        self.M = asm.dense("M")
+        self.C = asm.dense("C0")
+        self.K = asm.dense("K0")
+        check_finite({"M": self.M, "C": self.C, "K": self.K, "D": self.D, "E": self.E})
+        self._minv = np.linalg.inv(self.M)
+        self._outputs: dict[str, np.ndarray] = {}
+        self._modal = None
+        self._make_outputs()
+        for name, (car, x) in (extra_points or {}).items():
+            self.point_output(car, x, name=name)
+
+    # ------------------------------------------------------------------ assembly
+    def _make_bodies(self, asm: Assembler):
+        c = self.consist
+        d = asm.dof
+        trucks = {t.number: _Body(d(f"{t.name}.z"), d(f"{t.name}.pitch")) for t in c.trucks}
+        joints = {j.number: d(f"{j.name}.z") for j in c.joints}
+        cars = {}
+        for car in c.cars:
+            if car.kind == "articulated":
+                zf, zr = joints[car.front_joint], joints[car.rear_joint]
+                L = car.length
+                # eq. 3-1: z_cg = (s_r z_f + s_f z_r)/L, pitch = (z_f - z_r)/L
+                cars[car.number] = _Body(combine((car.s_r / L, zf), (car.s_f / L, zr)),
+                                         combine((1.0 / L, zf), (-1.0 / L, zr)))
+            else:
+                cars[car.number] = _Body(d(f"{car.name}.z"), d(f"{car.name}.pitch"))
+        return {"trucks": trucks, "joints": joints, "cars": cars}
+
+    def _assemble(self, asm: Assembler) -> None:
+        c, opt = self.consist, self.options
+        trucks, joints, cars = (self._bodies[k] for k in ("trucks", "joints", "cars"))
+        n_sec = opt.secondary_per_end
+        n_box = 2 if opt.primary == "box" else 1
+        for car in c.cars:
+            cb = cars[car.number]
+            asm.mass(car.values["m_c"], cb.z)
+            # +I/L^2 on the joint rows: eq. 3-4/3-5 print the pitch inertia with a minus sign.
+            asm.mass(car.values["i_cy"], cb.pitch)
+        for j in c.joints:
+            asm.mass(j.mass, joints[j.number])
+        ws = 0
+        for t in c.trucks:
+            v = t.values
+            tb = trucks[t.number]
+            asm.mass(v["m_t"], tb.z)
+            asm.mass(v["i_ty"], tb.pitch)
+            # Primary suspension: truck point above each wheelset minus the wheelset (input).
+            for x in (v["d_f"], -v["d_r"]):
+                j = tb.point(x)
+                k, cc = n_box * v["k_pz"], n_box * v["c_pz"]
+                asm.spring(k, cc, j)
+                for i, coef in j.items():
+                    self.E[i, ws] += k * coef
+                    self.D[i, ws] += cc * coef
+                ws += 1
+            self._secondary(asm, t, tb, cars, joints, n_sec)
+        # Inter-car pitch connection across each articulation joint (eq. 3-8, M_c).
+        for j in c.joints:
+            if j.front_car is None or j.rear_car is None:
+                continue
+            cv = c.car(j.rear_car).values
+            asm.spring(cv["k_cy"], cv["c_cy"],
+                       combine((1.0, cars[j.front_car].pitch), (-1.0, cars[j.rear_car].pitch)))
+        for cp in c.couplers:
+            front, rear = c.car(cp.front_car), c.car(cp.rear_car)
+            xf = -_end_offset(front, "rear", c.params)
+            xr = _end_offset(rear, "front", c.params)
+            asm.spring(cp.values["k_z"], cp.values["c_z"],
+                       combine((1.0, cars[front.number].point(xf)),
+                               (-1.0, cars[rear.number].point(xr))))
+
+    def _secondary(self, asm, t, tb: _Body, cars, joints, n_sec: int) -> None:
+        v = t.values
+        c, opt = self.consist, self.options
+        if t.kind == "conventional":
+            car_no = t.front_car if t.front_car is not None else t.rear_car
+            car = c.car(car_no)
+            x_on_car = car.s_f if t.rear_car == car_no else -car.s_r
+            cv = car.values
+            asm.spring(n_sec * cv["k_sz"], n_sec * cv["c_sz"],
+                       combine((1.0, cars[car_no].point(x_on_car)), (-1.0, tb.z)))
+            return
+        # Joint (or Model II end point) to truck centre, k_s / c_s (F_s of eq. 3-11).
+        asm.spring(v["k_s"], v["c_s"], combine((1.0, joints[t.joint]), (-1.0, tb.z)))
+        if t.kind == "end" and opt.end_truck == "centre":
+            # Conventional end truck: springs at the truck centre under the end point.
+            asm.spring(n_sec * v["k_sz"], n_sec * v["c_sz"],
+                       combine((1.0, joints[t.joint]), (-1.0, tb.z)))
+            return
+        # Car ahead rests on the front half (a_tf ahead of the truck centre), the car behind
+        # on the rear half (a_tr behind). Deflection = body point - truck point (eq. 3-11 with
+        # one sign for stiffness and damping).
+        for car_no, x_truck in ((t.front_car, v["a_tf"]), (t.rear_car, -v["a_tr"])):
+            if car_no is None:
+                continue
+            car = c.car(car_no)
+            if opt.secondary_lever == "geometric":
+                x_car = (car.s_f if car_no == t.rear_car else -car.s_r) + x_truck
+            else:
+                x_car = car.values["c_f"] if car_no == t.rear_car else -car.values["c_r"]
+            asm.spring(n_sec * v["k_sz"], n_sec * v["c_sz"],
+                       combine((1.0, cars[car_no].point(x_car)), (-1.0, tb.point(x_truck))))
+
+    # ------------------------------------------------------------------ outputs
+    def _add_output(self, name: str, row: dict) -> None:
+        if name in self._outputs:
+            raise ValueError(f"output {name!r} already defined")
+        vec = np.zeros(self.n_dof)
+        for i, coef in row.items():
+            vec[i] += coef
+        self._outputs[name] = vec
+
+    def _make_outputs(self) -> None:
+        for label in self.dof_labels:
+            self._add_output(label, self._asm.dof(label))
+        for car in self.consist.cars:
+            if car.kind == "articulated":
+                cb = self._bodies["cars"][car.number]
+                self._add_output(f"{car.name}.z", cb.z)
+                self._add_output(f"{car.name}.pitch", cb.pitch)
+
+    def point_output(self, car: int | str, x_from_cg: float, name: str | None = None) -> str:
+        """Define a named output: vertical motion of a point on a car body.
+
+        Parameters
+        ----------
+        car : int or str
+            Articulated car number (1 = front articulated car) or car name (``"car3"``,
+            ``"conv1"``).
+        x_from_cg : float
+            Position of the point ahead of the car's cg (m; negative = behind).
+        name : str, optional
+            Output name; default ``"carK.x{x_from_cg:+g}"``.
+
+        Returns
+        -------
+        str
+            The output name; ``name + "_vel"`` and ``name + "_acc"`` are defined too.
+        """
+        x = float(x_from_cg)
+        if not np.isfinite(x):
+            raise ValueError(f"x_from_cg must be finite, got {x_from_cg!r}")
+        cars = {c.name: c for c in self.consist.cars}
+        key = f"car{car}" if isinstance(car, (int, np.integer)) else str(car)
+        if key not in cars:
+            raise ValueError(f"unknown car {car!r}; cars: {', '.join(cars)}")
+        body = self._bodies["cars"][cars[key].number]
+        name = name or f"{key}.x{x:+g}"
+        self._add_output(name, body.point(x))
+        return name
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        """All output names (displacements, then ``_vel``, then ``_acc``)."""
+        base = list(self._outputs)
+        return tuple(base + [f"{b}_vel" for b in base] + [f"{b}_acc" for b in base])
+
+    def _resolve_outputs(self, outputs) -> tuple[list[str], np.ndarray, np.ndarray]:
+        """Names, displacement rows ``(n_out, n)`` and derivative orders of ``outputs``."""
+        if outputs is None:
+            names = list(self._outputs)
+        elif isinstance(outputs, str):
+            names = [outputs]
+        else:
+            names = list(outputs)
+        if not names:
+            raise ValueError("no outputs requested")
+        rows, orders = [], []
+        alias = {signal_name(n): n for n in self.output_names}
+        names = [alias.get(n, n) if isinstance(n, str) else n for n in names]
+        for name in names:
+            if not isinstance(name, str):
+                raise ValueError(f"output names must be strings, got {name!r}")
+            base, order = name, 0
+            if name.endswith("_acc"):
+                base, order = name[:-4], 2
+            elif name.endswith("_vel"):
+                base, order = name[:-4], 1
+            if base not in self._outputs:
+                close = difflib.get_close_matches(name, self.output_names, n=3)
+                raise ValueError(f"unknown output {name!r}; close matches: {close}")
+            rows.append(self._outputs[base])
+            orders.append(order)
+        return names, np.array(rows), np.array(orders)
+
+    # ------------------------------------------------------------------ basic exports
+    @property
+    def n_dof(self) -> int:
+        """Number of coordinates."""
+        return len(self.dof_labels)
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of wheelset inputs."""
+        return len(self.input_names)
+
+    def matrices(self):
+        """Second-order matrices (speed-independent).
+
+        Returns
+        -------
+        M, C, K : numpy.ndarray
+            ``M q'' + C q' + K q = D u' + E u`` (SI units).
+        """
+        return self.M, self.C, self.K
+
+    def input_matrices(self):
+        """Wheelset input matrices of eq. 3-13.
+
+        Returns
+        -------
+        D, E : numpy.ndarray
+            ``n x n_ws``: generalised forces per unit wheelset velocity (N s/m) and per unit
+            wheelset displacement (N/m).
+        """
+        return self.D, self.E
+
+    def delays(self, speed: float) -> np.ndarray:
+        """Time delay of each wheelset behind the leading one.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed (m/s), > 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            Delays (s), ``wheelset_positions / speed``; the leading wheelset has 0.
+        """
+        return self.wheelset_positions / _check_speed(speed)
+
+    def dof_index(self, label: str) -> int:
+        """Matrix index of coordinate ``label``.
+
+        Parameters
+        ----------
+        label : str
+            Coordinate label.
+
+        Returns
+        -------
+        int
+        """
+        try:
+            return self.dof_labels.index(label)
+        except ValueError:
+            close = difflib.get_close_matches(label, self.dof_labels, n=3)
+            raise ValueError(f"unknown coordinate {label!r}; close: {close}") from None
+
+    def state_matrix(self) -> np.ndarray:
+        """First-order state matrix for states ``[q, q']``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``2n x 2n``.
+        """
+        n = self.n_dof
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -self._minv @ self.K
+        A[n:, n:] = -self._minv @ self.C
+        return A
+
+    # ------------------------------------------------------------------ state space
+    def _vehicle_parts(self, rows: np.ndarray, orders: np.ndarray):
+        """Vehicle realisation with wheelset-displacement input u.
+
+        States ``x1 = q``, ``x2 = q' - M^-1 D u`` remove the input derivative from the state
+        equation (eq. 3-13 has ``D u'``)::
+
+            x1' = x2 + M^-1 D u
+            x2' = -M^-1 K x1 - M^-1 C x2 + M^-1 (E - C M^-1 D) u
+
+        Outputs ``y = Cv x + Dv u + Dd u'``: displacements ``O x1``; velocities
+        ``O (x2 + M^-1 D u)``; accelerations ``O x2' + O M^-1 D u'``. ``Dd`` is non-zero only
+        for accelerations of bodies a primary damper touches (the trucks): those transfer
+        functions from a displacement input are improper.
+        """
+        n, Mi = self.n_dof, self._minv
+        MiD = Mi @ self.D
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ self.K, -Mi @ self.C]])
+        B = np.vstack([MiD, Mi @ (self.E - self.C @ MiD)])
+        n_out = rows.shape[0]
+        Cv = np.zeros((n_out, 2 * n))
+        Dv = np.zeros((n_out, self.n_inputs))
+        Dd = np.zeros((n_out, self.n_inputs))
+        for i, (o, order) in enumerate(zip(rows, orders, strict=True)):
+            if order == 0:
+                Cv[i, :n] = o
+            elif order == 1:
+                Cv[i, n:] = o
+                Dv[i] = o @ MiD
+            else:
+                Cv[i] = o @ A[n:]
+                Dv[i] = o @ B[n:]
+                Dd[i] = o @ MiD
+        return A, B, Cv, Dv, Dd
+
+    def state_space(self, speed: float | None = None, delay: str | None = None, order: int = 6,
+                    outputs: Sequence[str] | str | None = None, prefilter=None):
+        """Export the model as a named ``control.StateSpace``.
+
+        Parameters
+        ----------
+        speed : float, optional
+            Forward speed (m/s), > 0; needed when ``delay="pade"``.
+        delay : {None, "pade"}
+            ``None`` (default): the delay-free multi-input form, one input per wheelset
+            (``wsK.z``, m, front to rear); drive it with each wheelset's own (delayed) track
+            elevation. ``"pade"``: a single input ``"z_track"`` (m, at the leading wheelset);
+            the delays are realised as a cascade of Padé blocks, one per gap between
+            consecutive wheelsets (:func:`articss.delays.delay_cascade`).
+        order : int
+            Padé order per gap (``delay="pade"``), >= 1.
+        outputs : str or sequence of str, optional
+            Output names (see :attr:`output_names`); default all displacement outputs.
+        prefilter : control.StateSpace, optional
+            A strictly proper SISO (or named-output) system whose output ``"z_track"`` drives
+            the consist, e.g. ``spectrum.shaping_filter(speed)``; its input becomes the input
+            of the result. Because the prefilter output has no feedthrough, its derivative is
+            available from its states, so truck accelerations become proper.
+
+        Returns
+        -------
+        control.StateSpace
+            States ``[prefilter], pade*, <label>, <label>_dot`` where ``<label>_dot`` is
+            ``q' - M^-1 D u`` (equal to the velocity for every coordinate except the trucks);
+            named inputs and outputs.
+
+        Raises
+        ------
+        ValueError
+            Bad speed, delay, order or output name; or an output (truck acceleration) that is
+            improper for the requested input (use :meth:`frequency_response`, or a
+            strictly proper ``prefilter``).
+        """
+        names, rows, orders = self._resolve_outputs(outputs)
+        A_v, B_v, C_v, D_v, D_d = self._vehicle_parts(rows, orders)
+        n_ws = self.n_inputs
+        states_v = list(self.dof_labels) + [f"{s}_dot" for s in self.dof_labels]
+        if delay is None:
+            if prefilter is not None:
+                raise ValueError("prefilter needs delay='pade' (a single track input)")
+            As = np.zeros((0, 0))
+            Bs = np.zeros((0, n_ws))
+            Cs = np.zeros((n_ws, 0))
+            Ds = np.eye(n_ws)
+            inputs = [signal_name(n) for n in self.input_names]
+            states_s: list[str] = []
+            tag = "delay-free"
+        elif delay == "pade":
+            v = _check_speed(speed)
+            gaps = np.diff(self.wheelset_positions) / v
+            As, Bs, Cs, Ds = delay_cascade_matrices(gaps, order)
+            states_s = [f"pade{i}" for i in range(As.shape[0])]
+            inputs = ["z_track"]
+            if prefilter is not None:
+                pf = _prefilter_matrices(prefilter)
+                As, Bs, Cs, Ds = _series_matrices(pf[:4], (As, Bs, Cs, Ds))
+                states_s = pf[4] + states_s
+                inputs = pf[5]
+            tag = f"pade{order}_" + _speed_tag(v)
+        else:
+            raise ValueError(f"delay must be None or 'pade', got {delay!r}")
+        improper = np.any(np.abs(D_d) > 0.0, axis=1)
+        if np.any(improper) and np.any(np.abs(Ds) > 0.0):
+            bad = [nm for nm, b in zip(names, improper, strict=True) if b]
+            raise ValueError(
+                f"outputs {bad} are improper for a displacement input (the primary damper "
+                "passes the wheelset velocity straight into the truck, so its acceleration "
+                "grows like omega); use frequency_response(), or state_space(delay='pade', "
+                "prefilter=<strictly proper track filter>)")
+        ns = As.shape[0]
+        nv = A_v.shape[0]
+        A = np.zeros((ns + nv, ns + nv))
+        A[:ns, :ns] = As
+        A[ns:, :ns] = B_v @ Cs
+        A[ns:, ns:] = A_v
+        B = np.vstack([Bs, B_v @ Ds])
+        # y = Cv xv + Dv u + Dd u',  u = Cs xs + Ds w,  u' = Cs (As xs + Bs w)  (Dd Ds = 0)
+        C = np.hstack([D_v @ Cs + D_d @ Cs @ As, C_v])
+        Dm = D_v @ Ds + D_d @ Cs @ Bs
+        return control.ss(A, B, C, Dm, inputs=inputs, outputs=[signal_name(n) for n in names],
+                          states=states_s + states_v, name=f"vertical_{tag}")
+
+    # ------------------------------------------------------------------ frequency domain
+    def _solve(self, omega: np.ndarray, rhs_fn, chunk: int = 256) -> np.ndarray:
+        """Solve ``(K - w^2 M + j w C) q = rhs(w)`` for all ``omega``: ``(n, n_rhs, nf)``."""
+        n = self.n_dof
+        out = None
+        for start in range(0, omega.size, chunk):
+            w = omega[start:start + chunk]
+            Z = (self.K[None] - (w**2)[:, None, None] * self.M[None]
+                 + 1j * w[:, None, None] * self.C[None])
+            R = rhs_fn(slice(start, start + w.size), w)  # (nw, n, n_rhs)
+            Q = np.linalg.solve(Z, R)  # batched LAPACK: no per-frequency Python loop
+            if out is None:
+                out = np.empty((n, R.shape[2], omega.size), dtype=complex)
+            out[:, :, start:start + chunk] = np.transpose(Q, (1, 2, 0))
+        return out
+
+    def receptance(self, frequencies_hz) -> np.ndarray:
+        """Delay-free responses of the coordinates to each wheelset displacement.
+
+        Parameters
+        ----------
+        frequencies_hz : array_like
+            Frequencies (Hz), >= 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex ``(n_dof, n_ws, nf)``: ``(K - w^2 M + j w C)^-1 (j w D + E)``.
+        """
+        w = 2 * np.pi * _check_freqs(frequencies_hz)
+        return self._solve(w, lambda _sl, ww: (1j * ww[:, None, None] * self.D[None]
+                                               + self.E[None]))
+
+    def frequency_response(self, speed: float, frequencies_hz, outputs=None, *,
+                           delay: str = "exact", order: int = 6, method: str = "modal"):
+        """Transfer functions from the track at the leading wheelset to named outputs.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed (m/s), > 0.
+        frequencies_hz : array_like
+            Frequencies (Hz), >= 0.
+        outputs : str or sequence of str, optional
+            Output names; default all displacement outputs. ``_acc`` outputs are
+            ``-omega^2`` times the displacement, ``_vel`` outputs ``j omega`` times.
+        delay : {"exact", "pade"}
+            ``"exact"`` (default): ``exp(-j omega tau_k)`` per wheelset (eq. 3-15);
+            ``"pade"``: the per-gap Padé cascade of :meth:`state_space` (for comparison).
+        order : int
+            Padé order for ``delay="pade"``.
+        method : {"modal", "direct"}
+            ``"modal"`` (default): modal superposition from one eigen-decomposition (cached),
+            two matrix products for all frequencies. ``"direct"``: a batched complex solve of
+            ``(K - w^2 M + j w C) q = (j w D + E) e`` per frequency (no Python loop).
+
+        Returns
+        -------
+        control.FrequencyResponseData
+            Input ``"z_track"``, named outputs, ``omega = 2 pi f`` (rad/s); responses in
+            m/m, rad/m, (m/s²)/m ...
+        """
+        v = _check_speed(speed)
+        f = _check_freqs(frequencies_hz)
+        names, rows, orders = self._resolve_outputs(outputs)
+        w = 2 * np.pi * f
+        if delay == "exact":
+            from .delays import delay_frequency_response
+
+            ph = delay_frequency_response(self.wheelset_positions / v, w)  # (n_ws, nf)
+        elif delay == "pade":
+            from .delays import pade_frequency_response
+
+            gaps = np.diff(self.wheelset_positions) / v
+            blocks = [np.ones_like(w, dtype=complex)]
+            for g in gaps:
+                blocks.append(blocks[-1] * pade_frequency_response(g, order, w))
+            ph = np.array(blocks)
+        else:
+            raise ValueError(f"delay must be 'exact' or 'pade', got {delay!r}")
+        if method == "modal":
+            H = self._modal_response(rows, w, ph)
+        elif method == "direct":
+            # Sum the delayed wheelset inputs first: one right-hand side per frequency.
+            def rhs(sl, ww):
+                p = ph[:, sl]
+                forcing = 1j * ww[None, :] * (self.D @ p) + self.E @ p  # (n, nw)
+                return forcing.T[:, :, None]
+
+            H = rows @ self._solve(w, rhs)[:, 0, :]
+        else:
+            raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
+        H = H * ((1j * w)[None, :] ** orders[:, None])
+        return control.FrequencyResponseData(H[:, None, :], w, inputs=["z_track"],
+                                             outputs=[signal_name(n) for n in names],
+                                             name="vertical_" + _speed_tag(v))
+
+    def _modal_response(self, rows: np.ndarray, w: np.ndarray, ph: np.ndarray) -> np.ndarray:
+        """Displacement responses by modal superposition of the first-order system.
+
+        ``(j w I - A)^-1 = V diag(1/(j w - lambda)) V^-1``, so every frequency costs two small
+        matrix products: no factorisation per frequency.
+        """
+        if self._modal is None:
+            n = self.n_dof
+            lam, V = np.linalg.eig(self.state_matrix())
+            if np.linalg.cond(V) > 1e10:
+                raise ValueError("eigenvectors are ill-conditioned (near-defective system); "
+                                 "use method='direct'")
+            Vi = np.linalg.inv(V)
+            BD = np.vstack([np.zeros_like(self.D), self._minv @ self.D])
+            BE = np.vstack([np.zeros_like(self.E), self._minv @ self.E])
+            self._modal = (lam, V[:n], Vi @ BD, Vi @ BE)
+        lam, Vq, WD, WE = self._modal
+        out = np.empty((rows.shape[0], w.size), dtype=complex)
+        OV = rows @ Vq
+        for start in range(0, w.size, 4096):  # chunks bound the memory, not the speed
+            sl = slice(start, start + 4096)
+            ww, p = w[sl], ph[:, sl]
+            g = 1j * ww[None, :] * (WD @ p) + WE @ p  # modal forcing (2n, nw)
+            g /= 1j * ww[None, :] - lam[:, None]
+            out[:, sl] = OV @ g
+        return out
+
+    # ------------------------------------------------------------------ modes
+    def modes(self, include_overdamped: bool = False) -> ModalTable:
+        """Modal table: natural frequencies, damping ratios, mode shapes.
+
+        Parameters
+        ----------
+        include_overdamped : bool
+            Also list the real (overdamped) eigenvalues (damping ratio 1, frequency
+            ``|lambda|/(2 pi)``).
+
+        Returns
+        -------
+        ModalTable
+            Least damped first; each shape normalised so its largest element is ``1 ∠ 0``.
+        """
+        lam, vec = np.linalg.eig(self.state_matrix())
+        n = self.n_dof
+        modes = []
+        for k in np.argsort(lam.imag):
+            lk = lam[k]
+            if lk.imag < 0 or (lk.imag == 0 and not include_overdamped):
+                continue
+            if 0 < lk.imag < 1e-9 * abs(lk) and not include_overdamped:
+                continue
+            shape = vec[:n, k]
+            i = int(np.argmax(np.abs(shape)))
+            shape = shape / shape[i]
+            wn = abs(lk)
+            zeta = -lk.real / wn if wn > 0 else 1.0
+            modes.append(Mode(wn / (2 * np.pi), float(min(zeta, 1.0) if lk.imag else 1.0),
+                              complex(lk), self.dof_labels[i], shape))
+        modes.sort(key=lambda m: (m.damping_ratio, m.frequency_hz))
+        return ModalTable(tuple(modes), self.dof_labels)
+
+    def __repr__(self) -> str:
+        return f"VerticalModel({self.consist.describe()}, {self.n_dof} DOF)"
+
+
+def _prefilter_matrices(sys):
+    """Matrices of a prefilter's ``z_track`` output, its state names and input names."""
+    if not isinstance(sys, control.StateSpace):
+        raise ValueError("prefilter must be a control.StateSpace")
+    if sys.ninputs != 1:
+        raise ValueError("prefilter must have one input")
+    outs = list(sys.output_labels)
+    k = outs.index("z_track") if "z_track" in outs else (0 if sys.noutputs == 1 else None)
+    if k is None:
+        raise ValueError("prefilter with several outputs must name one 'z_track'")
+    A, B = np.asarray(sys.A), np.asarray(sys.B)
+    C, D = np.asarray(sys.C)[k:k + 1], np.asarray(sys.D)[k:k + 1]
+    if np.any(D != 0):
+        raise ValueError("prefilter must be strictly proper (D = 0) at its z_track output")
+    return A, B, C, D, [f"{s}" for s in sys.state_labels], list(sys.input_labels)
+
+
+def _series_matrices(first, second):
+    """``second(first(w))`` as matrices (first has one output)."""
+    A1, B1, C1, D1 = first
+    A2, B2, C2, D2 = second
+    n1, n2 = A1.shape[0], A2.shape[0]
+    A = np.zeros((n1 + n2, n1 + n2))
+    A[:n1, :n1] = A1
+    A[n1:, :n1] = B2 @ C1
+    A[n1:, n1:] = A2
+    return A, np.vstack([B1, B2 @ D1]), np.hstack([D2 @ C1, C2]), D2 @ D1
+
+
+def signal_name(label: str) -> str:
+    """python-control signal name of an articss label: ``"car6.z_acc"`` -> ``"car6_z_acc"``.
+
+    python-control reserves ``.`` in input/output names (``subsystem.signal`` in
+    ``interconnect``), so exported systems use ``_``; every articss function accepts both.
+
+    Parameters
+    ----------
+    label : str
+        articss label (coordinate, output or input name).
+
+    Returns
+    -------
+    str
+    """
+    return label.replace(".", "_")
+
+
+def _speed_tag(v: float) -> str:
+    """System-name fragment for a speed (python-control rejects '.' in names)."""
+    return f"{v * 3.6:.4g}kmh".replace(".", "p")
+
+
+def _check_speed(speed) -> float:
+    try:
+        v = float(speed)
+    except (TypeError, ValueError):
+        raise ValueError(f"speed must be a number (m/s), got {speed!r}") from None
+    if not np.isfinite(v) or v <= 0.0:
+        raise ValueError(f"speed must be finite and > 0 m/s, got {speed!r}")
+    return v
+
+
+def _check_freqs(frequencies_hz) -> np.ndarray:
+    f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0:
+        raise ValueError("frequencies_hz must be a non-empty 1-D array")
+    if not np.all(np.isfinite(f)) or np.any(f < 0):
+        raise ValueError("frequencies_hz must be finite and >= 0")
+    return f
+
+
+def vertical_model(consist: Consist, options: VerticalOptions | None = None, *,
+                   extra_points: Mapping[str, tuple[int, float]] | None = None,
+                   **kw) -> VerticalModel:
+    """Assemble the vertical forced-response model of a consist.
+
+    Parameters
+    ----------
+    consist : Consist
+        From :func:`articss.articulated` or :func:`articss.mixed`.
+    options : VerticalOptions, optional
+        Modelling choices; keyword arguments (``primary=``, ``secondary_per_end=``,
+        ``secondary_lever=``, ``end_truck=``) are a shortcut.
+    extra_points : mapping, optional
+        ``{"name": (car, x_from_cg)}``: extra named outputs at points of car bodies (car
+        number or name, distance ahead of the cg in m), see :meth:`VerticalModel.point_output`.
+    **kw
+        Fields of :class:`VerticalOptions`.
+
+    Returns
+    -------
+    VerticalModel
+
+    Examples
+    --------
+    >>> import articss
+    >>> from articss.vertical import vertical_model
+    >>> vertical_model(articss.articulated(10)).n_dof
+    33
+    """
+    if options is not None and kw:
+        raise TypeError("give either options= or keyword options, not both")
+    if options is None:
+        options = VerticalOptions(**kw)
+    if not isinstance(consist, Consist):
+        raise TypeError(f"vertical_model needs a Consist, got {type(consist).__name__}")
+    return VerticalModel(consist, options, extra_points)
+
+
+# ---------------------------------------------------------------------- dropouts
+@dataclass(frozen=True)
+class Dropout:
+    """A located minimum of a transfer-function magnitude.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Frequency of the minimum (Hz).
+    depth_db : float
+        Depth below the lower of the two neighbouring maxima (dB, > 0).
+    magnitude : float
+        ``|H|`` at the minimum.
+    """
+
+    frequency_hz: float
+    depth_db: float
+    magnitude: float
+
+
+def dropout_frequencies(consist: Consist, speed: float, n_max: int = 6, f_max: float = 50.0,
+                        decimals: int | None = None) -> dict[int, dict[str, list[float]]]:
+    """Dropout frequencies of car bounce and pitch, eq. 3-28/3-29, for every car.
+
+    Bounce: ``n V / (2 (d_f + d_r))`` and ``n V / (2 (s_f + s_r))`` for odd n; pitch: the
+    wheelbase term for odd n and the support-spacing term for even n. ``s_f + s_r`` is the
+    distance between the car's supports (joints, or the end-truck centre for Model II end cars,
+    19.55 m; truck centres for conventional vehicles).
+
+    Parameters
+    ----------
+    consist : Consist
+        The consist.
+    speed : float
+        Forward speed (m/s), > 0.
+    n_max : int
+        Largest multiple n.
+    f_max : float
+        Frequencies above ``f_max`` (Hz) are left out (the report's 0-50 Hz band).
+    decimals : int, optional
+        Round each base frequency ``V/(2 L)`` to this many decimals before multiplying by n,
+        as the report evidently did (Table 3-4 is reproduced exactly with ``speed=83.3``,
+        ``decimals=2``).
+
+    Returns
+    -------
+    dict
+        ``{car_number: {"bounce_hz": [...], "pitch_hz": [...]}}`` ordered as Table 3-4: by n,
+        the wheelbase term before the spacing term.
+    """
+    v = _check_speed(speed)
+    if isinstance(n_max, bool) or not isinstance(n_max, (int, np.integer)) or n_max < 1:
+        raise ValueError(f"n_max must be an integer >= 1, got {n_max!r}")
+    out: dict[int, dict[str, list[float]]] = {}
+    lim = f_max * (1 + 1e-9)
+    for car in consist.cars:
+        t = consist.truck(car.trucks[0])
+        base_w = v / (2 * (t.values["d_f"] + t.values["d_r"]))
+        base_s = v / (2 * car.length)
+        if decimals is not None:
+            base_w, base_s = round(base_w, decimals), round(base_s, decimals)
+        bounce, pitch = [], []
+        for n in range(1, n_max + 1):
+            fw, fs = n * base_w, n * base_s
+            if decimals is not None:
+                fw, fs = round(fw, decimals), round(fs, decimals)
+            if n % 2:
+                bounce += [f for f in (fw, fs) if f <= lim]
+                pitch += [fw] if fw <= lim else []
+            else:
+                pitch += [fs] if fs <= lim else []
+        out[car.number] = {"bounce_hz": bounce, "pitch_hz": pitch}
+    return out
+
+
+def find_dropouts(f, H, min_depth_db: float = 3.0) -> tuple[Dropout, ...]:
+    """Local minima of ``|H|`` with their depth.
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies (Hz), increasing.
+    H : array_like
+        Complex (or magnitude) response at ``f``.
+    min_depth_db : float
+        Minimum depth (dB) below the lower neighbouring maximum (the peak prominence of
+        ``-20 log10 |H|``).
+
+    Returns
+    -------
+    tuple of Dropout
+        In increasing frequency; the frequency is refined by a parabola through the three
+        grid points in dB.
+    """
+    from scipy.signal import find_peaks
+
+    f = np.asarray(f, dtype=float)
+    mag = np.abs(np.asarray(H))
+    if f.shape != mag.shape or f.ndim != 1:
+        raise ValueError("f and H must be 1-D arrays of the same length")
+    db = 20 * np.log10(np.maximum(mag, 1e-300))
+    idx, props = find_peaks(-db, prominence=min_depth_db)
+    out = []
+    for i, prom in zip(idx, props["prominences"], strict=True):
+        fi = f[i]
+        if 0 < i < f.size - 1:
+            y0, y1, y2 = db[i - 1], db[i], db[i + 1]
+            den = y0 - 2 * y1 + y2
+            if den > 0:
+                dx = 0.5 * (y0 - y2) / den
+                fi = f[i] + dx * 0.5 * (f[i + 1] - f[i - 1])
+        out.append(Dropout(float(fi), float(prom), float(mag[i])))
+    return tuple(out)
+
+
+def detected_dropouts(model: VerticalModel, speed: float, output: str, fmin: float = 0.5,
+                      fmax: float = 50.0, n_points: int = 4000, min_depth_db: float = 3.0,
+                      refine: bool = True) -> tuple[Dropout, ...]:
+    """Locate the dropouts of a computed transfer function (exact delays).
+
+    Parameters
+    ----------
+    model : VerticalModel
+        The model.
+    speed : float
+        Forward speed (m/s).
+    output : str
+        Output name, e.g. ``"car6.z"``.
+    fmin, fmax : float
+        Band (Hz).
+    n_points : int
+        Grid points (linear spacing).
+    min_depth_db : float
+        Minimum depth (dB).
+    refine : bool
+        Refine each minimum with a bounded scalar minimisation of the exact ``|H|``.
+
+    Returns
+    -------
+    tuple of Dropout
+    """
+    from scipy.optimize import minimize_scalar
+
+    if not (0 <= fmin < fmax) or not np.isfinite(fmax):
+        raise ValueError("need 0 <= fmin < fmax < inf")
+    f = np.linspace(fmin, fmax, int(n_points))
+    H = model.frequency_response(speed, f, [output]).frdata[0, 0]
+    found = find_dropouts(f, H, min_depth_db)
+    if not refine:
+        return found
+    df = f[1] - f[0]
+    out = []
+    for d in found:
+
+        def mag(x):
+            return float(np.abs(model.frequency_response(speed, [x], [output]).frdata[0, 0, 0]))
+
+        res = minimize_scalar(mag, bounds=(d.frequency_hz - 1.5 * df, d.frequency_hz + 1.5 * df),
+                              method="bounded", options={"xatol": 1e-6})
+        out.append(Dropout(float(res.x), d.depth_db, float(res.fun)))
+    return tuple(out)

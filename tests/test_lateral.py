@@ -1,0 +1,246 @@
+"""Lateral model: assembly checked against the report's explicit equations (§2.2)."""
+
+import numpy as np
+import pytest
+
+import articss
+from articss.lateral import LateralOptions
+
+
+@pytest.mark.parametrize("n", [1, 2, 5, 10])
+@pytest.mark.parametrize("model", ["II", "I"])
+def test_dof_count_and_labels(n, model):
+    m = articss.lateral_model(articss.articulated(n, model))
+    assert m.n_dof == 9 * n + 8
+    assert len(set(m.dof_labels)) == m.n_dof
+
+
+def test_table_2_1_order(baseline_lateral):
+    lab = baseline_lateral.dof_labels
+    assert len(lab) == 98
+    assert lab[:7] == ("truck1.ws1.y", "truck1.ws1.yaw", "truck1.ws2.y", "truck1.ws2.yaw",
+                       "truck1.y", "truck1.yaw", "truck1.roll")
+    assert lab[77] == "joint1.y" and lab[87] == "joint11.y"  # report Y78..Y88
+    assert lab[88] == "car1.roll" and lab[97] == "car10.roll"  # report Y89..Y98
+
+
+def test_mass_spd_and_structural_symmetry(baseline_lateral):
+    m = baseline_lateral
+    assert np.allclose(m.M, m.M.T)
+    assert np.linalg.eigvalsh(m.M).min() > 0
+    assert np.allclose(m.C0, m.C0.T)  # suspension dampers only
+
+
+@pytest.fixture(scope="module")
+def eq(baseline_lateral, baseline_params):
+    """Helpers to read matrix entries by label."""
+    m = baseline_lateral
+
+    def entry(mat, row, col):
+        return getattr(m, mat)[m.dof_index(row), m.dof_index(col)]
+
+    return entry, baseline_params
+
+
+def test_wheelset_equation_2_7(eq):
+    """Wheelset rows of an inner truck vs eq. 2-7 (yaw creep with the factor a restored)."""
+    e, p = eq
+    w = "truck5.ws1"
+    assert e("M", f"{w}.y", f"{w}.y") == pytest.approx(p.m_w)
+    assert e("M", f"{w}.yaw", f"{w}.yaw") == pytest.approx(p.i_wz)
+    # lateral: -2 f11/V (y' + r0 phi' - V psi), phi = Gamma y / a
+    assert e("C1", f"{w}.y", f"{w}.y") == pytest.approx(2 * p.f11 * (1 + p.r0 * p.gamma / p.a))
+    assert e("K", f"{w}.y", f"{w}.yaw") == pytest.approx(-2 * p.f11)
+    assert e("C1", f"{w}.y", f"{w}.yaw") == pytest.approx(2 * p.f12)
+    # yaw: -2 a^2 f33/V psi' - 2 a f33 lambda y / r0 - 2 kpx b^2 (psi - psi_t) ...
+    assert e("C1", f"{w}.yaw", f"{w}.yaw") == pytest.approx(2 * p.a**2 * p.f33 + 2 * p.f22)
+    assert e("K", f"{w}.yaw", f"{w}.y") == pytest.approx(2 * p.a * p.f33 * p.conicity / p.r0)
+    assert e("C2", f"{w}.yaw", f"{w}.y") == pytest.approx(p.i_wy * p.gamma / (p.a * p.r0))
+    assert e("K", f"{w}.yaw", "truck5.yaw") == pytest.approx(-2 * p.k_px * p.b**2)
+    assert e("C0", f"{w}.yaw", "truck5.yaw") == pytest.approx(-2 * p.c_px * p.b**2)
+    # primary lateral, per axle box (two per wheelset), acting at h4 below the truck cg
+    assert e("K", f"{w}.y", "truck5.y") == pytest.approx(-2 * p.k_py)
+    assert e("K", f"{w}.y", "truck5.yaw") == pytest.approx(-2 * p.k_py * p.d_f)
+    assert e("K", f"{w}.y", "truck5.roll") == pytest.approx(
+        -2 * p.k_py * p.h4 - 2 * p.k_pz * p.b**2 * p.gamma / p.a
+    )
+
+
+def test_wheelset_yaw_creep_printed_option(baseline_consist, baseline_params):
+    p = baseline_params
+    m = articss.lateral_model(baseline_consist, yaw_creep="printed")
+    i, j = m.dof_index("truck5.ws1.yaw"), m.dof_index("truck5.ws1.y")
+    assert m.K[i, j] == pytest.approx(2 * p.f33 * p.conicity / p.r0)
+
+
+def test_truck_equations_2_12(eq):
+    """Truck lateral, yaw and roll rows vs eq. 2-12 (signs and factors as decided)."""
+    e, p = eq
+    t = "truck5"
+    L = p.s_f + p.s_r
+    # lateral
+    assert e("K", f"{t}.y", f"{t}.y") == pytest.approx(p.k_sy + 4 * p.k_py)
+    assert e("K", f"{t}.y", "joint5.y") == pytest.approx(-p.k_sy)
+    assert e("K", f"{t}.y", f"{t}.roll") == pytest.approx(-p.k_sy * p.h3 + 4 * p.k_py * p.h4)
+    assert e("K", f"{t}.y", f"{t}.ws1.y") == pytest.approx(-2 * p.k_py)
+    assert e("C0", f"{t}.y", f"{t}.y") == pytest.approx(p.c_sy + 4 * p.c_py)
+    # yaw
+    assert e("M", f"{t}.yaw", f"{t}.yaw") == pytest.approx(p.i_tz)
+    assert e("K", f"{t}.yaw", f"{t}.yaw") == pytest.approx(
+        4 * p.k_px * p.b**2 + 2 * p.k_py * (p.d_f**2 + p.d_r**2) + p.k_jtf + p.k_jtm
+    )
+    assert e("K", f"{t}.yaw", f"{t}.ws1.y") == pytest.approx(-2 * p.k_py * p.d_f)
+    assert e("K", f"{t}.yaw", f"{t}.ws2.y") == pytest.approx(2 * p.k_py * p.d_r)
+    # car yaw psi_c = (Y_i - Y_i+1)/L enters through k_jtf (car 4, rear) and k_jtm (car 5)
+    assert e("K", f"{t}.yaw", "joint4.y") == pytest.approx(-p.k_jtf / L)
+    assert e("K", f"{t}.yaw", "joint5.y") == pytest.approx(p.k_jtf / L - p.k_jtm / L)
+    assert e("K", f"{t}.yaw", "joint6.y") == pytest.approx(p.k_jtm / L)
+    assert e("C0", f"{t}.yaw", "joint6.y") == pytest.approx(p.c_jtm / L)
+    # roll (the report's sign of the secondary roll term is corrected: it restores)
+    assert e("M", f"{t}.roll", f"{t}.roll") == pytest.approx(p.i_tx)
+    k_roll = 4 * p.k_py * p.h4**2 + 4 * p.k_pz * p.b**2 + 4 * p.k_sz * p.p**2
+    k_roll += p.k_sy * p.h3**2  # joint lateral force at h3: omitted in eq. 2-12, kept here
+    assert e("K", f"{t}.roll", f"{t}.roll") == pytest.approx(k_roll)
+    assert e("K", f"{t}.roll", "car5.roll") == pytest.approx(-2 * p.k_sz * p.p**2)
+    assert e("K", f"{t}.roll", f"{t}.ws1.y") == pytest.approx(
+        -2 * p.k_py * p.h4 - 2 * p.k_pz * p.b**2 * p.gamma / p.a
+    )
+
+
+def test_joint_equations_2_16_to_2_24(eq):
+    """Joint rows: generalised inertia (eq. 2-16..2-19) and forces (eq. 2-20..2-23)."""
+    e, p = eq
+    L = p.s_f + p.s_r
+    mc, icz = p.m_c, p.i_cz
+    # Inertia: consistent virtual work gives +I_cz/L^2 from both cars (eq. 2-16 prints -).
+    assert e("M", "joint5.y", "joint5.y") == pytest.approx(
+        p.m_j + mc * (p.s_r**2 + p.s_f**2) / L**2 + 2 * icz / L**2
+    )
+    assert e("M", "joint5.y", "joint6.y") == pytest.approx(mc * p.s_r * p.s_f / L**2 - icz / L**2)
+    assert e("M", "joint5.y", "joint7.y") == 0.0
+    # Forces: joint-truck lateral (eq. 2-22) and the car yaw springs to trucks 4..6
+    k_jt = p.k_jtm + p.k_jtf
+    assert e("K", "joint5.y", "joint5.y") == pytest.approx(p.k_sy + 2 * k_jt / L**2)
+    assert e("K", "joint5.y", "joint6.y") == pytest.approx(-k_jt / L**2)
+    assert e("K", "joint5.y", "truck5.y") == pytest.approx(-p.k_sy)
+    assert e("K", "joint5.y", "truck5.roll") == pytest.approx(p.k_sy * p.h3)
+    # eq. 2-20: -k_jtm/L (psi_c5 - psi_t5) - k_jtf/L (psi_c5 - psi_t6), psi_c5 = (Y5 - Y6)/L
+    assert e("K", "joint5.y", "truck6.yaw") == pytest.approx(-p.k_jtf / L)
+    assert e("K", "joint5.y", "truck5.yaw") == pytest.approx(-p.k_jtm / L + p.k_jtf / L)
+    assert e("K", "joint5.y", "truck4.yaw") == pytest.approx(p.k_jtm / L)
+
+
+def test_inter_car_yaw_stiffness_eq_2_20(baseline_consist):
+    k = 1.0e6
+    m = articss.lateral_model(articss.articulated(10, params=articss.load_parameters(k_cz=k)))
+    m0 = articss.lateral_model(baseline_consist)
+    L = 21.6
+    d = m.K - m0.K
+    i = m.dof_index
+    # psi_4 - psi_5 = (Y4 - 2 Y5 + Y6)/L: coefficient on joint 5 of the joint-5 row is 4k/L^2
+    assert d[i("joint5.y"), i("joint5.y")] == pytest.approx(4 * k / L**2 + 1 * k / L**2 * 2)
+    assert d[i("joint5.y"), i("joint7.y")] == pytest.approx(k / L**2)
+
+
+def test_car_roll_equation_2_25(eq):
+    e, p = eq
+    assert e("M", "car5.roll", "car5.roll") == pytest.approx(p.i_cx)
+    assert e("K", "car5.roll", "car5.roll") == pytest.approx(4 * p.k_sz * p.p**2 + 4 * p.k_cx)
+    assert e("K", "car5.roll", "truck5.roll") == pytest.approx(-2 * p.k_sz * p.p**2)
+    assert e("C0", "car5.roll", "truck6.roll") == pytest.approx(-2 * p.c_sz * p.p**2)
+
+
+def test_options_change_only_their_terms(baseline_consist):
+    m0 = articss.lateral_model(baseline_consist)
+    m2 = articss.lateral_model(baseline_consist, c_sy_factor=2.0)
+    i = m0.dof_index("truck5.y")
+    assert m2.C0[i, i] - m0.C0[i, i] == pytest.approx(baseline_consist.truck(5).values["c_sy"])
+    mr = articss.lateral_model(baseline_consist, wheelset_roll="report")
+    assert not np.allclose(mr.K, mr.K.T) and np.allclose(mr.M, m0.M)
+    with pytest.raises(ValueError):
+        LateralOptions(yaw_creep="typo")
+    with pytest.raises(TypeError):
+        articss.lateral_model(baseline_consist, LateralOptions(), gyroscopic=False)
+
+
+def test_no_creep_means_no_instability():
+    p = articss.load_parameters(f11=0.0, f12=0.0, f22=0.0, f33=0.0)
+    m = articss.lateral_model(articss.articulated(5, params=p))
+    for v in (10.0, 100.0):
+        ev = np.linalg.eigvals(m.state_matrix(v))
+        assert ev.real.max() < 1e-6 * np.abs(ev).max()
+
+
+def _mirror(consist, model):
+    """Permutation/sign matrix taking each coordinate to its front/back mirror image."""
+    n = model.n_dof
+    P = np.zeros((n, n))
+    nt, nj = len(consist.trucks), len(consist.joints)
+    for lab in model.dof_labels:
+        parts = lab.split(".")
+        name, rest = parts[0], parts[1:]
+        if name.startswith("truck"):
+            k = int(name[5:])
+            new = f"truck{nt + 1 - k}"
+            if rest[0] in ("ws1", "ws2"):
+                rest = ["ws2" if rest[0] == "ws1" else "ws1", rest[1]]
+        elif name.startswith("joint"):
+            new = f"joint{nj + 1 - int(name[5:])}"
+        else:
+            new = f"car{consist.n_cars + 1 - int(name[3:])}"
+        sign = -1.0 if rest[-1] == "yaw" else 1.0
+        P[model.dof_index(".".join([new, *rest])), model.dof_index(lab)] = sign
+    return P
+
+
+@pytest.mark.parametrize("model", ["I", "II"])
+def test_symmetric_consist_has_mirror_symmetric_structure(model):
+    """Front/back-symmetric consist: suspension and inertia are invariant under the mirror map,
+    so without creep the spectrum is mirror symmetric and every mode is even or odd."""
+    c = articss.articulated(4, model)
+    m = articss.lateral_model(c)
+    P = _mirror(c, m)
+    for mat in (m.M, m.C0):
+        assert np.allclose(P.T @ mat @ P, mat)
+    # suspension stiffness (creep removed) is mirror invariant too
+    p0 = articss.load_parameters(f11=0.0, f12=0.0, f22=0.0, f33=0.0, w_app=0.0, w_app_end=0.0)
+    m0 = articss.lateral_model(articss.articulated(4, model, p0))
+    assert np.allclose(P.T @ m0.K @ P, m0.K)
+    ev, vec = np.linalg.eig(np.linalg.solve(m0.M, m0.K))
+    for k in range(len(ev)):
+        v = vec[:, k]
+        assert np.allclose(P @ v, v, atol=1e-6) or np.allclose(P @ v, -v, atol=1e-6) or \
+            np.sum(np.isclose(ev, ev[k], rtol=1e-8)) > 1  # degenerate pairs may mix
+
+
+def test_state_space_names(baseline_lateral):
+    sys = baseline_lateral.state_space(300 / 3.6)
+    assert sys.nstates == 196
+    assert sys.state_labels[0] == "truck1_ws1_y" and sys.state_labels[98] == "truck1_ws1_y_dot"
+    assert "truck3_yaw_actuator" in sys.input_labels and sys.ninputs == 11
+    A = baseline_lateral.state_matrix(300 / 3.6)
+    assert np.allclose(sys.A, A)
+
+
+def test_yaw_actuator_acts_between_truck_and_cars(baseline_lateral):
+    m = baseline_lateral
+    k = m.input_names.index("truck5.yaw_actuator")
+    col = m.B[:, k]
+    assert col[m.dof_index("truck5.yaw")] == pytest.approx(-1.0)
+    # reaction shared by the two car bodies: zero net force on the joints' lateral sum
+    joints = [m.dof_index(f"joint{j}.y") for j in range(1, 12)]
+    assert abs(col[joints].sum()) < 1e-12
+
+
+@pytest.mark.parametrize("speed", [0.0, -1.0, float("nan"), "fast"])
+def test_bad_speed(baseline_lateral, speed):
+    with pytest.raises(ValueError, match="speed"):
+        baseline_lateral.matrices(speed)
+
+
+def test_mixed_model_builds():
+    c = articss.mixed(["conventional", 3, "conventional"])
+    m = articss.lateral_model(c)
+    assert m.n_dof == 7 * len(c.trucks) + len(c.joints) + 3 + 2 * 3
+    assert "conv1.yaw" in m.dof_labels and "conv2.roll" in m.dof_labels
+    assert np.linalg.eigvalsh(m.M).min() > 0
