@@ -349,10 +349,10 @@ class LateralModel:
         Returns
         -------
         control.StateSpace
-            States ``<label>`` (m or rad) and ``<label>_dot`` (m/s or rad/s); inputs
-            ``truckK.yaw_actuator`` (N m); outputs as requested, named like the states.
-            python-control forbids ``.`` in signal names, so every name has ``.`` replaced by
-            ``_`` (``truck3_ws1_y``, ``truck3_yaw_actuator``; see :mod:`articss.signals`).
+            States ``<label>`` (m or rad) and ``<label>_dot`` (m/s or rad/s), e.g.
+            ``truck3.ws1.y``; inputs ``truckK_yaw_actuator`` (N m); outputs as requested,
+            named like the states. python-control forbids ``.`` in input and output names,
+            so those use ``_`` (``truck3_ws1_y``; see :mod:`articss.signals`).
         """
         import control
 
@@ -362,10 +362,12 @@ class LateralModel:
         B = np.vstack([np.zeros((n, len(self.input_names))), Minv @ self.B])
         from .signals import signal_names
 
-        states = signal_names(self.dof_labels) + signal_names(f"{s}_dot" for s in self.dof_labels)
+        # States keep the dotted labels (python-control allows them); inputs and outputs are
+        # signals, where python-control forbids '.', so they use '_' (articss.signals).
+        states = list(self.dof_labels) + [f"{s}_dot" for s in self.dof_labels]
         if outputs == "states":
             C = np.eye(2 * n)
-            out_names = states
+            out_names = signal_names(states)
         elif outputs == "positions":
             C = np.hstack([np.eye(n), np.zeros((n, n))])
             out_names = signal_names(self.dof_labels)

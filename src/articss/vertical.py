@@ -32,6 +32,7 @@ import numpy as np
 from .assembly import Assembler, check_finite, combine
 from .consist import Consist, _end_offset
 from .delays import delay_cascade_matrices
+from .signals import signal_name
 
 __all__ = [
     "VerticalOptions",
@@ -833,24 +834,6 @@ def _series_matrices(first, second):
     A[n1:, :n1] = B2 @ C1
     A[n1:, n1:] = A2
     return A, np.vstack([B1, B2 @ D1]), np.hstack([D2 @ C1, C2]), D2 @ D1
-
-
-def signal_name(label: str) -> str:
-    """python-control signal name of an articss label: ``"car6.z_acc"`` -> ``"car6_z_acc"``.
-
-    python-control reserves ``.`` in input/output names (``subsystem.signal`` in
-    ``interconnect``), so exported systems use ``_``; every articss function accepts both.
-
-    Parameters
-    ----------
-    label : str
-        articss label (coordinate, output or input name).
-
-    Returns
-    -------
-    str
-    """
-    return label.replace(".", "_")
 
 
 def _speed_tag(v: float) -> str:
