@@ -9,7 +9,9 @@ import pytest
 
 import articss
 
-MODULES = sorted(m.name for m in pkgutil.iter_modules(articss.__path__) if not m.name.startswith("_"))
+MODULES = sorted(
+    m.name for m in pkgutil.iter_modules(articss.__path__) if not m.name.startswith("_")
+)
 
 
 def _public_functions():
