@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import Assembler, check_finite, combine
+from .checks import check_speed as _check_speed
 from .consist import Car, Consist
 
 __all__ = ["LateralOptions", "LateralModel", "lateral_model", "dof_labels"]
@@ -389,16 +390,6 @@ class LateralModel:
 
     def __repr__(self) -> str:
         return f"LateralModel({self.consist.describe()}, {self.n_dof} DOF)"
-
-
-def _check_speed(speed) -> float:
-    try:
-        v = float(speed)
-    except (TypeError, ValueError):
-        raise ValueError(f"speed must be a number (m/s), got {speed!r}") from None
-    if not np.isfinite(v) or v <= 0.0:
-        raise ValueError(f"speed must be finite and > 0 m/s, got {speed!r}")
-    return v
 
 
 def lateral_model(consist: Consist, options: LateralOptions | None = None, **kw) -> LateralModel:

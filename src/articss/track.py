@@ -25,6 +25,9 @@ import control
 import numpy as np
 from scipy import integrate
 
+from .checks import check_speed as _speed
+from .checks import positive_scalar as _positive_scalar
+
 __all__ = [
     "TrackSpectrum",
     "ReportSpectrum",
@@ -50,20 +53,6 @@ def _nonneg_array(x, name):
         raise ValueError(f"{name} must be >= 0 (one-sided spectra are defined for positive "
                          f"frequencies only); got min {arr.min()!r}")
     return arr
-
-
-def _positive_scalar(x, name):
-    try:
-        val = float(x)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real scalar, got {x!r}") from None
-    if not math.isfinite(val) or val <= 0:
-        raise ValueError(f"{name} must be finite and > 0, got {x!r}")
-    return val
-
-
-def _speed(speed):
-    return _positive_scalar(speed, "speed (m/s)")
 
 
 def _scalar_out(arr):

@@ -30,6 +30,7 @@ import control
 import numpy as np
 
 from .assembly import Assembler, check_finite, combine
+from .checks import check_speed as _check_speed
 from .consist import Consist, _end_offset
 from .delays import delay_cascade_matrices
 from .signals import signal_name
@@ -839,16 +840,6 @@ def _series_matrices(first, second):
 def _speed_tag(v: float) -> str:
     """System-name fragment for a speed (python-control rejects '.' in names)."""
     return f"{v * 3.6:.4g}kmh".replace(".", "p")
-
-
-def _check_speed(speed) -> float:
-    try:
-        v = float(speed)
-    except (TypeError, ValueError):
-        raise ValueError(f"speed must be a number (m/s), got {speed!r}") from None
-    if not np.isfinite(v) or v <= 0.0:
-        raise ValueError(f"speed must be finite and > 0 m/s, got {speed!r}")
-    return v
 
 
 def _check_freqs(frequencies_hz) -> np.ndarray:
