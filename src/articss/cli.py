@@ -267,14 +267,15 @@ def main(argv=None) -> int:
             return 2
         if hasattr(args, "cars") and (args.cars is None or args.cars < 1):
             raise UsageError(f"--cars must be an integer >= 1, got {args.cars}")
-        args.func(args)
+        status = args.func(args)
     except (UsageError, ParameterError, ConsistError, ValueError) as exc:
         sys.stderr.write(f"articss: error: {exc}\n")
         return 2
     except KeyboardInterrupt:  # pragma: no cover
         sys.stderr.write("articss: interrupted\n")
         return 130
-    return 0
+    # A command may return a non-zero status (e.g. a report with failed sections).
+    return int(status or 0)
 
 
 def _load_extras() -> None:
