@@ -294,6 +294,16 @@ class LateralModel:
         """Number of coordinates."""
         return len(self.dof_labels)
 
+    def sparse_matrices(self) -> dict:
+        """The assembled matrices as scipy CSR matrices (no densifying; for large consists).
+
+        Returns
+        -------
+        dict of str -> scipy.sparse.csr_matrix
+            Keys ``"M", "K0", "C0", "C1", "C2"``, same units as :attr:`M` ... :attr:`C2`.
+        """
+        return dict(self._sparse)
+
     def damping(self, speed: float) -> np.ndarray:
         """Damping matrix ``C0 + C1/V + C2 V`` (N s/m and consistent units) at ``speed`` (m/s)."""
         speed = _check_speed(speed)

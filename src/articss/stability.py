@@ -380,8 +380,10 @@ AUTO_DENSE_MAX_STATES = 1000
 # Eigenvalues within this distance (1/s) of the threshold are "watched": their exact speed
 # derivatives steer the adaptive scan and the hidden-crossing guard. A mode further left is
 # assumed not to reach the axis within one maximum step (it would need a slope above
-# _WATCH / step, ~0.025 1/s per km/h at 40 km/h; hunting modes rise at ~0.005-0.01).
-_WATCH = 1.0
+# _WATCH / step, 0.025 1/s per km/h at 60 km/h; baseline hunting modes rise at 0.005-0.011).
+_WATCH = 1.5
+#: Default largest adaptive step (km/h) of the dense and sparse methods.
+_STEP_MAX = 60.0
 _MIN_WATCHED = 4
 
 
@@ -402,6 +404,24 @@ class _Sample:
     @property
     def d_alpha(self) -> float:
         return float(self.d[int(np.argmax(self.re))])
+
+
+def _watch_mask(re: np.ndarray, thr: float) -> np.ndarray:
+    """Which eigenvalues (sorted by decreasing real part) need exact derivatives.
+
+    While stable: all within ``_WATCH`` of the threshold (at least ``_MIN_WATCHED``). While
+    unstable: only the unstable ones, since only they can end the instability.
+    """
+    if re[0] > thr:
+        return re > thr
+    return (re > thr - _WATCH) | (np.arange(len(re)) < _MIN_WATCHED)
+
+
+def _offset(lam: complex) -> complex:
+    """Factorisation point next to an eigenvalue: ``Q(lam)`` itself may be exactly singular
+    (a decoupled coordinate); an offset of 1e-9 relative still gives inverse iteration a
+    contraction of ~1e-9 per step towards the eigenvector."""
+    return lam + 1e-9 * (1 + abs(lam)) * (1 + 1j)
 
 
 def _quadratic_derivative(lam, solve, solve_h, M, C, dC, n, rng):
@@ -441,15 +461,15 @@ class _DenseSpectrum:
         lam = sla.eigvals(self.fo.A(V), overwrite_a=True, check_finite=False)
         lam = lam[lam.imag >= -1e-9 * (1 + np.abs(lam))]  # one of each conjugate pair
         alpha = float(lam.real.max())
-        order = np.argsort(-lam.real)
-        keep = order[(lam.real[order] > thr - _WATCH) | (np.arange(len(order)) < _MIN_WATCHED)]
-        watched = lam[keep]
+        watched = lam[np.argsort(-lam.real)]
+        watched = watched[_watch_mask(watched.real, thr)]
         C = self.C0 + self.C1 / V + self.C2 * V
         dC = -self.C1 / V**2 + self.C2
         d = np.empty(len(watched))
         vec = None
         for i, lm in enumerate(watched):
-            Q = lm * lm * self.M + lm * C + self.K
+            ls = _offset(lm)
+            Q = ls * ls * self.M + ls * C + self.K
             lu = sla.lu_factor(Q, check_finite=False)
             dl, q = _quadratic_derivative(
                 lm, lambda b, lu=lu: sla.lu_solve(lu, b, check_finite=False),
@@ -461,8 +481,9 @@ class _DenseSpectrum:
         return _Sample(vk, alpha, watched, d, vec)
 
     def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
-        result = modes(model, vk * KMH)
-        return max(result.modes, key=lambda m: m.eigenvalue.real)
+        # The Newton iterate lies within tol/10 of the root: its rightmost eigenpair (from the
+        # quadratic inverse iteration) is the critical mode, no extra full eigen-solve needed.
+        return _make_mode(complex(sample.lam[0]), sample.vec, self.fo.labels)
 
 
 class _SparseSpectrum:
@@ -488,7 +509,7 @@ class _SparseSpectrum:
         self.window_hz = window_hz
         self.rng = np.random.default_rng(0)
         self.labels = tuple(model.dof_labels)
-        self.truck_kin = _truck_kinematic_factor(model)
+        self.truck_kin = None if window_hz is not None else _truck_kinematic_factor(model)
 
     def window(self, V: float) -> tuple[float, float]:
         """Frequency window (rad/s) searched at speed ``V`` (m/s)."""
@@ -539,18 +560,17 @@ class _SparseSpectrum:
             found.append(sigma + 1.0 / nu)
         lam = np.concatenate(found)
         lam = lam[lam.imag >= -1e-9 * (1 + np.abs(lam))]
-        lam = np.unique(np.round(lam, 9))  # neighbouring shifts find the same eigenvalues
+        lam = _dedupe(lam)  # neighbouring shifts find the same eigenvalues
         if len(lam) == 0:
             raise RuntimeError(f"sparse search found no eigenvalue at {vk:.1f} km/h")
-        order = np.argsort(-lam.real)
-        lam = lam[order]
-        keep = (lam.real > thr - _WATCH) | (np.arange(len(lam)) < _MIN_WATCHED)
+        lam = lam[np.argsort(-lam.real)]
         # Derivatives cost one sparse LU each: watch the few nearest the threshold only.
-        watched = lam[keep][:3 * _MIN_WATCHED]
+        watched = lam[_watch_mask(lam.real, thr)][:3 * _MIN_WATCHED]
         d = np.empty(len(watched))
         vec = None
         for i, lm in enumerate(watched):
-            lu = spla.splu((lm * lm * self.M + lm * C + self.K).tocsc(), permc_spec="COLAMD")
+            ls = _offset(lm)
+            lu = spla.splu((ls * ls * self.M + ls * C + self.K).tocsc(), permc_spec="COLAMD")
             dl, q = _quadratic_derivative(lm, lu.solve, lambda b, lu=lu: lu.solve(b, trans="H"),
                                           self.M, C, dC, self.n, self.rng)
             d[i] = dl.real * KMH
@@ -560,6 +580,16 @@ class _SparseSpectrum:
 
     def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
         return _make_mode(complex(sample.lam[0]), sample.vec, self.labels)
+
+
+def _dedupe(lam: np.ndarray, rtol: float = 1e-7) -> np.ndarray:
+    """Eigenvalues with near-duplicates (found from two shifts) removed."""
+    lam = lam[np.argsort(lam.imag)]
+    keep: list[complex] = []
+    for x in lam:
+        if not any(abs(x - y) <= rtol * (1 + abs(x)) for y in keep[-8:]):
+            keep.append(x)
+    return np.array(keep)
 
 
 def _sparse_matrices(model) -> dict:
@@ -596,6 +626,10 @@ def _next_step(s: _Sample, thr: float, step_max: float, tol: float) -> float:
     """Adaptive scan step (km/h): the tangent of every watched eigenvalue stays on its side of
     the threshold over the step, so a crossing is bracketed rather than stepped over."""
     h = step_max
+    if s.alpha > thr:
+        # While unstable, only the unstable (watched) modes can end the instability, and the
+        # dip guard covers them: modes joining from the left cannot, so step further.
+        h = 4 * step_max
     if s.alpha <= thr:
         rising = s.d > 0
         if rising.any():
@@ -674,7 +708,7 @@ def critical_speed(
         Accuracy of every reported crossing speed, km/h (default 0.01).
     step_kmh : float, optional
         ``"scan"``: the fixed grid step (default 10 km/h). ``"dense"``/``"sparse"``: the largest
-        step of the adaptive scan (default 40 km/h); steps shrink so that no watched
+        step of the adaptive scan (default 60 km/h); steps shrink so that no watched
         eigenvalue's tangent crosses the axis within a step.
     progress : callable, optional
         Called with the fraction of the range scanned (0..1).
@@ -718,7 +752,7 @@ def critical_speed(
     if resolved == "scan":
         return _critical_speed_scan(model, vmin_kmh, vmax_kmh, tol_kmh,
                                     10.0 if step_kmh is None else step_kmh, progress)
-    step_max = 40.0 if step_kmh is None else float(step_kmh)
+    step_max = _STEP_MAX if step_kmh is None else float(step_kmh)
     engine = _DenseSpectrum(model) if resolved == "dense" else _SparseSpectrum(model, window_hz)
     thr = _RE_TOL
     count = [0]
@@ -775,13 +809,10 @@ def critical_speed(
                                    count[0], engine.name)
     v_crit = ranges[0][0]
     sample = out[0] if at_vmin else next(s for v, r, s in crossings if r and v == v_crit)
-    if resolved == "sparse":
-        sample = f(v_crit)
-    with _blas_limits():
-        crit = engine.final_mode(model, v_crit, sample)
+    crit = engine.final_mode(model, v_crit, sample)
     return CriticalSpeedResult(float(v_crit), crit.frequency_hz, crit.damping_ratio,
                                crit.largest_element, crit, vmin_kmh, vmax_kmh, tuple(ranges),
-                               at_vmin, count[0] + 1, engine.name)
+                               at_vmin, count[0], engine.name)
 
 
 def _critical_speed_scan(model, vmin_kmh, vmax_kmh, tol_kmh, step_kmh, progress):

@@ -91,7 +91,8 @@ class StudyTable:
 
 def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
                    params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
-                   vmax_kmh: float = 600.0, options: Mapping | None = None) -> dict:
+                   vmax_kmh: float = 600.0, options: Mapping | None = None,
+                   method: str = "auto") -> dict:
     """Critical speed for one parameter point (a pure function, safe to run anywhere).
 
     Parameters
@@ -108,6 +109,8 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
         Search range.
     options : Mapping, optional
         :class:`articss.LateralOptions` fields.
+    method : str
+        Critical-speed method, as :func:`articss.critical_speed` (default ``"auto"``).
 
     Returns
     -------
@@ -121,8 +124,9 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
 
     p = (params or load_parameters()).replace(**dict(overrides))
     consist = mixed(blocks, p) if blocks is not None else articulated(n_cars, model, p)
+    # BLAS threads are limited inside critical_speed: workers parallelise across points.
     res = critical_speed(lateral_model(consist, **dict(options or {})), vmin_kmh=vmin_kmh,
-                         vmax_kmh=vmax_kmh)
+                         vmax_kmh=vmax_kmh, method=method)
     return {"critical_speed_kmh": res.speed_kmh, "frequency_hz": res.frequency_hz,
             "damping_ratio": res.damping_ratio, "largest_element": res.largest_element}
 
@@ -166,7 +170,7 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
           params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
           vmax_kmh: float = 600.0, n_jobs: int | None = None, backend: str | None = None,
           progress: Callable[[float], None] | None = None, options: Mapping | None = None,
-          linked: Sequence[str] = ()) -> StudyTable:
+          linked: Sequence[str] = (), method: str = "auto") -> StudyTable:
     """Critical speed as a function of one parameter.
 
     Parameters
@@ -188,6 +192,8 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
     linked : sequence of str
         Further keys set to the same value at each point (e.g. ``("c_jtf",)`` with ``c_jtm``
         to vary both yaw dampers together).
+    method : str
+        Critical-speed method, as :func:`articss.critical_speed`.
 
     Returns
     -------
@@ -200,7 +206,8 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
     base.replace(**{key: values[0]}, **{k: values[0] for k in linked})  # validate early
     points = [{key: v, **{k: v for k in linked}} for v in values]
     res = _run(points, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
-               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options)
+               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
+               method=method)
     return _table([key, *linked], points, res)
 
 
@@ -208,7 +215,8 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
          params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
          vmax_kmh: float = 600.0, n_jobs: int | None = None, backend: str | None = None,
          progress: Callable[[float], None] | None = None,
-         options: Mapping | None = None) -> StudyTable:
+         options: Mapping | None = None, linked: Mapping[str, str] | None = None,
+         method: str = "auto") -> StudyTable:
     """Critical speed over the Cartesian product of several parameter axes.
 
     Parameters
@@ -217,6 +225,11 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
         E.g. ``{"conicity": [...], "c_jtm": [...]}``; the last axis varies fastest.
     n_cars, model, params, blocks, vmin_kmh, vmax_kmh, n_jobs, backend, progress, options
         As :func:`sweep`.
+    linked : Mapping of str -> str, optional
+        Further keys set to the value of an axis at each point, ``{linked_key: axis_key}``
+        (e.g. ``{"c_jtf": "c_jtm"}`` to vary both yaw dampers together).
+    method : str
+        Critical-speed method, as :func:`articss.critical_speed`.
 
     Returns
     -------
@@ -232,8 +245,14 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
         if not vals:
             raise ValueError(f"axis {k!r} is empty")
         base.replace(**{k: vals[0]})
+    linked = dict(linked or {})
+    for lk, ak in linked.items():
+        if ak not in keys:
+            raise ValueError(f"linked key {lk!r} follows {ak!r}, which is not an axis")
     points = [dict(zip(keys, combo, strict=True))
               for combo in itertools.product(*[[float(v) for v in axes[k]] for k in keys])]
-    res = _run(points, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
-               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options)
+    calls = [{**pt, **{lk: pt[ak] for lk, ak in linked.items()}} for pt in points]
+    res = _run(calls, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
+               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
+               method=method)
     return _table(keys, points, res)

@@ -1,0 +1,87 @@
+"""Goal 4: a parameter map of the 10-car critical speed, on all cores, and on dask.
+
+Map: conicity x yaw damping ``c_jtm`` (``c_jtf`` linked to it). Baseline: the same points with
+the original fixed-grid search (``method="scan"``), timed on a sample of points and scaled to
+the map size (running it in full would take ~10x longer). articss: ``studies.grid`` with the
+default method, joblib processes on every core (BLAS limited to one thread per worker).
+The dask part runs the identical call inside ``joblib.parallel_backend("dask")`` on a local
+``distributed`` cluster; without dask installed it says so and is skipped.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+from _common import machine, parser
+
+from articss import studies
+from articss.parameters import load_parameters
+
+
+def axes(size: int) -> dict:
+    """The map's axes: conicity (-) and c_jtm (N m s/rad) around the baseline."""
+    c = load_parameters()["c_jtm"]
+    return {"conicity": np.linspace(0.02, 0.06, size), "c_jtm": np.linspace(0.25, 2.0, size) * c}
+
+
+def run(size: int, **kw):
+    t = time.perf_counter()
+    table = studies.grid(axes(size), linked={"c_jtf": "c_jtm"}, **kw)
+    return time.perf_counter() - t, table
+
+
+def main() -> int:
+    p = parser(__doc__)
+    p.add_argument("--size", type=int, default=50, help="points per axis (default 50)")
+    args = p.parse_args()
+    size = 3 if args.quick else args.size
+    print(machine())
+    t_map, table = run(size)
+    # Baseline on a sample of the map (a diagonal), serial, original search.
+    sample = 3 if args.quick else 6
+    idx = np.linspace(0, size - 1, sample).round().astype(int)
+    ax = axes(size)
+    t = time.perf_counter()
+    ref = [studies.critical_point({"conicity": ax["conicity"][i], "c_jtm": ax["c_jtm"][j],
+                                   "c_jtf": ax["c_jtm"][j]}, method="scan")
+           for i, j in zip(idx, idx[::-1], strict=True)]
+    t_pt = (time.perf_counter() - t) / sample
+    grid = table.grid()
+    diffs = [abs((grid[i, j] if np.isfinite(grid[i, j]) else -1)
+                 - (r["critical_speed_kmh"] if r["critical_speed_kmh"] is not None else -1))
+             for (i, j), r in zip(zip(idx, idx[::-1], strict=True), ref, strict=True)]
+    ok = max(diffs) <= 0.05
+    n_pts = size * size
+    if args.quick:
+        print(f"map {size}x{size}: agreement with method='scan' on {sample} points, max |diff| "
+              f"{max(diffs):.3f} km/h {'OK' if ok else 'FAIL'}")
+    else:
+        t_base = t_pt * n_pts
+        print(f"map {size}x{size} ({n_pts} points): baseline (scan, serial, extrapolated from "
+              f"{sample} points) {t_base:.0f} s, articss grid {t_map:.1f} s "
+              f"({t_map / n_pts * 1e3:.0f} ms per point), ratio {t_base / t_map:.1f}x, "
+              f"max |diff| {max(diffs):.3f} km/h {'OK' if ok else 'FAIL'}")
+    try:
+        import joblib
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        print("dask.distributed not installed (pip install 'articss[distributed]'): dask part "
+              "skipped")
+        return 0 if ok else 1
+    dsize = 3 if args.quick else min(size, 20)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster):
+        with joblib.parallel_backend("dask"):
+            t_dask, dtable = run(dsize)
+    _, jtable = run(dsize) if dsize != size else (None, table)
+    same = np.allclose(dtable.grid(), jtable.grid(), equal_nan=True)
+    ok &= same
+    print(f"dask.distributed LocalCluster(2 workers): {dsize}x{dsize} map in {t_dask:.1f} s, "
+          f"identical to joblib processes: {same}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,145 @@
+"""Fast critical-speed paths (dense adaptive, sparse shift-invert) against the reference scan.
+
+No timing assertions: the benchmarks in ``benchmarks/`` measure speed; these tests hold the
+answers of every fast path to the reference ``method="scan"`` on small consists.
+"""
+
+import numpy as np
+import pytest
+
+import articss
+from articss.stability import AUTO_DENSE_MAX_STATES, METHODS, critical_speed
+
+TOL = 0.05  # km/h: both methods refine to 0.01 km/h
+
+
+def _model(n, model="II", **over):
+    params = articss.load_parameters(**over) if over else None
+    return articss.lateral_model(articss.articulated(n, model, params))
+
+
+def _same(fast, ref):
+    assert fast.stable == ref.stable
+    assert fast.unstable_at_vmin == ref.unstable_at_vmin
+    assert len(fast.unstable_ranges_kmh) == len(ref.unstable_ranges_kmh)
+    for (a0, a1), (b0, b1) in zip(fast.unstable_ranges_kmh, ref.unstable_ranges_kmh, strict=True):
+        assert a0 == pytest.approx(b0, abs=TOL)
+        assert (a1 is None) == (b1 is None)
+        if a1 is not None:
+            assert a1 == pytest.approx(b1, abs=TOL)
+    if not ref.stable:
+        assert fast.frequency_hz == pytest.approx(ref.frequency_hz, rel=1e-3)
+        assert fast.largest_element == ref.largest_element
+        assert abs(fast.damping_ratio) < 1e-4
+
+
+@pytest.mark.parametrize("n", [1, 2, 5, 10, 20], ids=lambda n: f"{n}cars")
+def test_dense_matches_scan(n):
+    m = _model(n)
+    _same(critical_speed(m, method="dense"), critical_speed(m, method="scan"))
+
+
+@pytest.mark.parametrize("n", [1, 2, 5], ids=lambda n: f"{n}cars")
+def test_sparse_matches_dense(n):
+    m = _model(n)
+    _same(critical_speed(m, method="sparse"), critical_speed(m, method="dense"))
+
+
+def test_baseline_answer_kept():
+    r = critical_speed(_model(10))
+    assert r.method == "dense"
+    assert r.speed_kmh == pytest.approx(320.42, abs=0.01)
+    assert r.frequency_hz == pytest.approx(1.556, abs=5e-4)
+    assert r.to_dict()["method"] == "dense"
+
+
+def test_stable_throughout():
+    m = _model(3)
+    for meth in ("dense", "sparse", "scan"):
+        r = critical_speed(m, vmin_kmh=20, vmax_kmh=150, method=meth)
+        assert r.stable and r.unstable_ranges_kmh == () and "stable throughout" in r.message
+
+
+def test_unstable_at_vmin():
+    m = _model(3)
+    r = critical_speed(m, vmin_kmh=400, vmax_kmh=500, method="dense")
+    assert r.unstable_at_vmin and r.speed_kmh == 400
+
+
+@pytest.mark.parametrize("over", [{"conicity": 0.015}, {"conicity": 0.055},
+                                  {"c_jtf": 0.0, "c_jtm": 0.0}],
+                         ids=["low-conicity", "high-conicity", "no-yaw-dampers"])
+def test_parameter_variants(over):
+    m = _model(5, **over)
+    _same(critical_speed(m, method="dense"), critical_speed(m, method="scan"))
+
+
+def test_model_I():
+    m = _model(4, "I")
+    _same(critical_speed(m, method="dense"), critical_speed(m, method="scan"))
+
+
+def test_mixed_consist():
+    m = articss.lateral_model(articss.mixed(["conventional", 3, "conventional"]))
+    _same(critical_speed(m, method="dense"), critical_speed(m, method="scan"))
+
+
+class _Window:
+    """Two-DOF model whose first DOF has damping ``c(V) = (V - V1)(V - V2)/V`` (N s/m, V in
+    m/s): unstable only between V1 and V2, a narrow window with re-stabilisation."""
+
+    def __init__(self, v1_kmh, v2_kmh):
+        from articss.stability import KMH, first_order
+
+        v1, v2 = v1_kmh * KMH, v2_kmh * KMH
+        self.dof_labels = ("a.y", "b.y")
+        self.n_dof = 2
+        self.M = np.eye(2)
+        self.K = np.diag([1.0, 4.0])
+        self.C0 = np.diag([-(v1 + v2), 0.3])
+        self.C1 = np.diag([v1 * v2, 0.0])
+        self.C2 = np.diag([1.0, 0.0])
+        self._first_order = first_order
+
+    def first_order(self):
+        return self._first_order(self)
+
+
+@pytest.mark.parametrize("method", ["dense", "sparse", "scan"])
+def test_narrow_window_with_restabilisation(method):
+    kw = {"window_hz": (0.0, 1.0)} if method == "sparse" else {}
+    # 4 km/h wide, narrower than the scan step: found by the guard, then both ends refined.
+    r = critical_speed(_Window(101.0, 105.0), method=method, **kw)
+    assert r.speed_kmh == pytest.approx(101.0, abs=0.02)
+    ((lo, hi),) = r.unstable_ranges_kmh
+    assert hi == pytest.approx(105.0, abs=0.02)
+    assert r.frequency_hz == pytest.approx(1 / (2 * np.pi), rel=1e-3)
+
+
+def test_hidden_hump_is_caught():
+    """A stable-stable interval hiding a short instability is subdivided, not skipped."""
+    from articss.stability import _Sample, _suspicious
+
+    a = _Sample(100.0, -0.01, np.array([-0.01 + 1j]), np.array([0.002]))
+    b = _Sample(160.0, -0.01, np.array([-0.01 + 1j]), np.array([-0.002]))
+    assert _suspicious(a, b, 1e-7, 0.01)
+    flat = _Sample(160.0, -0.5, np.array([-0.5 + 1j]), np.array([0.0]))
+    assert not _suspicious(flat, _Sample(220.0, -0.5, flat.lam, flat.d), 1e-7, 0.01)
+
+
+def test_methods_resolve_in_one_place():
+    m = _model(1)
+    assert critical_speed(m, vmin_kmh=200, vmax_kmh=400).method == (
+        "dense" if 2 * m.n_dof <= AUTO_DENSE_MAX_STATES else "sparse")
+    with pytest.raises(ValueError, match="method"):
+        critical_speed(m, method="fast")
+    with pytest.raises(ValueError, match="window_hz"):
+        critical_speed(m, method="dense", window_hz=(0.1, 3.0))
+    assert set(METHODS) == {"auto", "dense", "sparse", "scan"}
+
+
+def test_sparse_accessor_matches_dense():
+    m = _model(2)
+    sp = m.sparse_matrices()
+    for key, dense in (("M", m.M), ("K0", m.K), ("C0", m.C0), ("C1", m.C1), ("C2", m.C2)):
+        np.testing.assert_array_equal(sp[key].toarray(), dense)
