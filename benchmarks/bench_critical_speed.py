@@ -48,7 +48,7 @@ def main() -> int:
         vmin = 300.0 if args.quick else 20.0  # quick: the same method over a short range
         vmax = 340.0 if args.quick else 600.0
         t_base, v_base = timed(report_method, model, vmin, vmax)
-    t_fast, res = timed(articss.critical_speed, model, repeat=1 if args.quick else 3)
+    t_fast, res = timed(articss.critical_speed, model, repeat=1 if args.quick else 5)
     err = abs(res.speed_kmh - v_base)
     ok = err <= 0.1 and abs(res.speed_kmh - 320.42) < 0.01
     report("critical speed, 10 cars", None if args.quick else t_base,

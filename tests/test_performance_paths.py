@@ -143,3 +143,43 @@ def test_sparse_accessor_matches_dense():
     sp = m.sparse_matrices()
     for key, dense in (("M", m.M), ("K0", m.K), ("C0", m.C0), ("C1", m.C1), ("C2", m.C2)):
         np.testing.assert_array_equal(sp[key].toarray(), dense)
+
+
+@pytest.mark.parametrize("case", ["10cars", "low-conicity", "window"])
+def test_first_crossing_only_matches_full_search(case):
+    """Studies stop at the first crossing: the critical speed and mode are the full search's."""
+    if case == "window":
+        m, kw = _Window(101.0, 105.0), {}
+    else:
+        m, kw = _model(10 if case == "10cars" else 5,
+                       **({"conicity": 0.015} if case == "low-conicity" else {})), {}
+    full = critical_speed(m, method="dense", **kw)
+    first = critical_speed(m, method="dense", first_crossing_only=True, **kw)
+    assert first.evaluations <= full.evaluations
+    assert first.speed_kmh == full.speed_kmh
+    assert first.frequency_hz == full.frequency_hz
+    assert first.largest_element == full.largest_element
+    if not full.stable:
+        assert first.unstable_ranges_kmh[0][0] == full.unstable_ranges_kmh[0][0]
+    with pytest.raises(ValueError, match="first_crossing_only"):
+        critical_speed(m, method="scan", first_crossing_only=True)
+
+
+def test_study_point_matches_full_search():
+    from articss.studies import critical_point
+
+    over = {"conicity": 0.04, "c_jtm": 1.5 * articss.load_parameters()["c_jtm"]}
+    r = critical_speed(_model(10, **over), method="dense")
+    pt = critical_point(over, method="dense")
+    assert pt["critical_speed_kmh"] == r.speed_kmh
+    assert pt["frequency_hz"] == r.frequency_hz
+    ref = critical_point(over, method="scan")
+    assert pt["critical_speed_kmh"] == pytest.approx(ref["critical_speed_kmh"], abs=TOL)
+
+
+def test_first_crossing_only_sparse():
+    m = _model(2)
+    full = critical_speed(m, method="sparse")
+    first = critical_speed(m, method="sparse", first_crossing_only=True)
+    assert first.method == "sparse"
+    assert (first.speed_kmh, first.frequency_hz) == (full.speed_kmh, full.frequency_hz)

@@ -455,6 +455,10 @@ class _DenseSpectrum:
                                      np.asarray(model.C2))
         self.n = self.M.shape[0]
         self.rng = np.random.default_rng(0)  # fixed: results are reproducible
+        from scipy.linalg.lapack import get_lapack_funcs
+
+        self._getrf, self._getrs = get_lapack_funcs(("getrf", "getrs"), dtype=complex)
+        self.Mc = self.M.astype(complex)
 
     def __call__(self, vk: float, thr: float) -> _Sample:
         V = vk * KMH
@@ -467,14 +471,20 @@ class _DenseSpectrum:
         dC = -self.C1 / V**2 + self.C2
         d = np.empty(len(watched))
         vec = None
+        getrf, getrs = self._getrf, self._getrs
+        # Complex copies: a real matrix times a complex vector is upcast on every product.
+        Cc, dCc = C.astype(complex), dC.astype(complex)
         for i, lm in enumerate(watched):
             ls = _offset(lm)
             Q = ls * ls * self.M + ls * C + self.K
-            lu = sla.lu_factor(Q, check_finite=False)
+            # LAPACK directly: the scipy wrappers' checks cost more than a 100 x 100 LU.
+            lu, piv, info = getrf(Q, overwrite_a=True)
+            if info < 0:  # pragma: no cover
+                raise RuntimeError(f"zgetrf failed (info={info}) at {vk:.3f} km/h")
             dl, q = _quadratic_derivative(
-                lm, lambda b, lu=lu: sla.lu_solve(lu, b, check_finite=False),
-                lambda b, lu=lu: sla.lu_solve(lu, b, trans=2, check_finite=False),
-                self.M, C, dC, self.n, self.rng)
+                lm, lambda b, lu=lu, piv=piv: getrs(lu, piv, b)[0],
+                lambda b, lu=lu, piv=piv: getrs(lu, piv, b, trans=2)[0],
+                self.Mc, Cc, dCc, self.n, self.rng)
             d[i] = dl.real * KMH
             if i == 0:
                 vec = q
@@ -645,8 +655,12 @@ def _suspicious(a: _Sample, b: _Sample, thr: float, tol: float) -> bool:
     """True if a crossing pair may hide between samples of equal stability.
 
     Exact when each eigenvalue branch is concave (a hump) or convex (a dip) over the interval:
-    a concave branch that rises above the threshold inside has a tangent at one end that does
-    too; a convex dip of every unstable branch below it shows in their tangents likewise.
+    a concave branch lies below its tangents, so one that rises above the threshold inside
+    has its tangent at ``a`` rising above it *and* its tangent at ``b`` (followed backwards)
+    above it too; both are necessary, so the interval is subdivided only when both ends show
+    such a tangent (a convex branch cannot rise above it between two ends below it). Between
+    two unstable ends, a convex dip of every unstable branch below the threshold shows in the
+    tangents of all unstable branches at ``a`` or at ``b`` (either end suffices, as before).
     """
     h = b.v - a.v - tol
     if h <= tol:
@@ -654,9 +668,10 @@ def _suspicious(a: _Sample, b: _Sample, thr: float, tol: float) -> bool:
     if a.alpha <= thr and b.alpha <= thr:
         up = (a.d > 0) & (a.re + a.d * h > thr)
         down = (b.d < 0) & (b.re - b.d * h > thr)
-        return bool(up.any() or down.any())
+        return bool(up.any() and down.any())
     if a.alpha > thr and b.alpha > thr:
         ua, ub = a.re > thr, b.re > thr
+        # Kept as "either end" (a dip can involve different branches at the two ends).
         return bool(np.all(a.re[ua] + a.d[ua] * h < thr) or np.all(b.re[ub] - b.d[ub] * h < thr))
     return False
 
@@ -673,7 +688,11 @@ def _newton_root(lo: _Sample, hi: _Sample, f: Callable[[float], _Sample], thr: f
             return float(x), best
         if hi.v - lo.v <= tol:
             break
-        if not (np.isfinite(x) and lo.v + tol / 4 < x < hi.v - tol / 4):
+        if np.isfinite(x) and lo.v <= x <= hi.v:
+            # A Newton point next to an end of the bracket moves just inside it (bisecting
+            # instead would halve the distance to that end over and over).
+            x = min(max(x, lo.v + tol / 4), hi.v - tol / 4)
+        else:
             x = 0.5 * (lo.v + hi.v)
         s = f(x)
         if (s.alpha > thr) == (hi.alpha > thr):
@@ -696,6 +715,7 @@ def critical_speed(
     progress: Callable[[float], None] | None = None,
     method: str = "auto",
     window_hz: tuple[float, float] | None = None,
+    first_crossing_only: bool = False,
 ) -> CriticalSpeedResult:
     """Lowest speed at which the lateral model becomes unstable (hunting).
 
@@ -725,6 +745,11 @@ def critical_speed(
     window_hz : (float, float), optional
         ``"sparse"`` only: frequency window (Hz) searched. Default: 0 to 1.25 times the largest
         rigid-truck kinematic frequency at each speed.
+    first_crossing_only : bool
+        ``"dense"``/``"sparse"`` only: stop the scan at the first unstable sample. The critical
+        speed, frequency and mode are identical to a full search (the same samples up to the
+        first crossing, the same refinement); ``unstable_ranges_kmh`` then holds the first
+        interval only, with upper end ``None`` (not searched). Used by parameter maps.
 
     Returns
     -------
@@ -749,11 +774,22 @@ def critical_speed(
     resolved = _resolve_method(method, model)
     if window_hz is not None and resolved != "sparse":
         raise ValueError(f"window_hz applies to method='sparse' only (resolved {resolved!r})")
+    if first_crossing_only and resolved == "scan":
+        raise ValueError("first_crossing_only applies to method='dense' or 'sparse' only")
     if resolved == "scan":
         return _critical_speed_scan(model, vmin_kmh, vmax_kmh, tol_kmh,
                                     10.0 if step_kmh is None else step_kmh, progress)
     step_max = _STEP_MAX if step_kmh is None else float(step_kmh)
     engine = _DenseSpectrum(model) if resolved == "dense" else _SparseSpectrum(model, window_hz)
+    # One BLAS-limit context per search (entering it costs ~2 ms, a fifth of a dense solve).
+    with _blas_limits():
+        return _adaptive_search(model, engine, vmin_kmh, vmax_kmh, tol_kmh, step_max, progress,
+                                first_crossing_only)
+
+
+def _adaptive_search(model, engine, vmin_kmh, vmax_kmh, tol_kmh, step_max, progress,
+                     first_only) -> CriticalSpeedResult:
+    """Steps 1-3 of the dense/sparse search (see ``docs/performance.md``)."""
     thr = _RE_TOL
     count = [0]
     cache: dict[float, _Sample] = {}
@@ -762,20 +798,23 @@ def critical_speed(
         vk = float(vk)
         if vk not in cache:
             count[0] += 1
-            with _blas_limits():
-                cache[vk] = engine(vk, thr)
+            cache[vk] = engine(vk, thr)
         return cache[vk]
 
     # 1. adaptive scan
     samples = [f(vmin_kmh)]
     while samples[-1].v < vmax_kmh:
         s = samples[-1]
+        if first_only and s.alpha > thr:
+            break
         vn = min(vmax_kmh, s.v + _next_step(s, thr, step_max, tol_kmh))
         if vmax_kmh - vn < tol_kmh:
             vn = vmax_kmh
         samples.append(f(vn))
         if progress is not None:
             progress((vn - vmin_kmh) / (vmax_kmh - vmin_kmh))
+    if first_only and progress is not None and samples[-1].v < vmax_kmh:
+        progress(1.0)
     # 2. guard: subdivide intervals that may hide a crossing pair
     out = [samples[0]]
     stack = list(reversed(list(zip(samples[:-1], samples[1:], strict=True))))

@@ -125,8 +125,11 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
     p = (params or load_parameters()).replace(**dict(overrides))
     consist = mixed(blocks, p) if blocks is not None else articulated(n_cars, model, p)
     # BLAS threads are limited inside critical_speed: workers parallelise across points.
+    # A study reports the first crossing only: stop the scan there (the critical speed,
+    # frequency and mode are identical to the full search's; "scan" has no such option).
     res = critical_speed(lateral_model(consist, **dict(options or {})), vmin_kmh=vmin_kmh,
-                         vmax_kmh=vmax_kmh, method=method)
+                         vmax_kmh=vmax_kmh, method=method,
+                         first_crossing_only=method != "scan")
     return {"critical_speed_kmh": res.speed_kmh, "frequency_hz": res.frequency_hz,
             "damping_ratio": res.damping_ratio, "largest_element": res.largest_element}
 
