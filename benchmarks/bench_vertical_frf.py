@@ -16,7 +16,7 @@ import numpy as np
 from _common import machine, parser, report
 
 
-def case(n: int, nf: int = 2000, baseline: bool = True):
+def case(n: int, nf: int = 2000, baseline: bool = True, method: str = "auto"):
     import control
 
     import articss
@@ -26,7 +26,7 @@ def case(n: int, nf: int = 2000, baseline: bool = True):
     speed = 300 / 3.6
     f = np.logspace(-1, np.log10(30.0), nf)
     t = time.perf_counter()
-    H = vm.frequency_response(speed, f)
+    H = vm.frequency_response(speed, f, method=method)
     t_fast = time.perf_counter() - t
     Hf = np.asarray(H.frdata)[:, 0, :]  # (outputs, freqs)
     if not baseline:
@@ -64,11 +64,26 @@ def main() -> int:
         report(f"vertical FRF, {n} cars, {shape[0]} outputs x {shape[1]} freqs",
                None if args.quick else t_base, None if args.quick else t_fast,
                f"max |diff|/peak {rel:.2e} {'OK' if good else 'FAIL'}")
-    if not args.quick:
-        for n in (10, 25, 50, 100):
-            t_fast, _, _, shape = case(n, 2000, baseline=False)
-            print(f"  scaling: {n:3d} cars, {shape[0]} outputs: articss {t_fast:.3f} s "
-                  f"({t_fast / n * 1e3:.2f} ms per car)")
+    if args.quick:
+        # the sparse (linear-growth) path against the modal path, exact delays both
+        _, _, _, _ = case(3, 50, baseline=False)
+        from articss import articulated
+        from articss.vertical import vertical_model
+
+        vm = vertical_model(articulated(12))
+        f = np.linspace(0.1, 30.0, 60)
+        a = np.asarray(vm.frequency_response(83.3, f, method="sparse").frdata)
+        b = np.asarray(vm.frequency_response(83.3, f, method="modal").frdata)
+        rel = float(np.abs(a - b).max() / np.abs(b).max())
+        ok &= rel <= 1e-9
+        print(f"vertical FRF sparse vs modal, 12 cars: max |diff|/peak {rel:.1e} "
+              f"{'OK' if rel <= 1e-9 else 'FAIL'}")
+    else:
+        for n in (10, 25, 50, 100, 200):
+            for method in ("modal", "sparse"):
+                t_fast, _, _, shape = case(n, 2000, baseline=False, method=method)
+                print(f"  scaling: {n:3d} cars, {shape[0]} outputs, {method:6s}: "
+                      f"{t_fast:.3f} s ({t_fast / n * 1e3:.2f} ms per car)")
     return 0 if ok else 1
 
 

@@ -354,3 +354,16 @@ def test_model_repr(model10):
     assert isinstance(model10, VerticalModel)
     assert "33 DOF" in repr(model10)
     assert isinstance(model10.state_space(outputs="car1.z"), control.StateSpace)
+
+
+@pytest.mark.parametrize("n", [2, 12], ids=["2cars", "12cars"])
+def test_sparse_frequency_response_matches_modal(n):
+    """The linear-cost sparse path (default above ~120 cars) equals the modal path."""
+    vm = articss.vertical_model(articss.articulated(n))
+    f = np.linspace(0.0, 40.0, 41)
+    outs = ["car1.z_acc", f"joint{n + 1}.z", "truck1.pitch"]
+    a = vm.frequency_response(83.3, f, outs, method="sparse").frdata
+    b = vm.frequency_response(83.3, f, outs, method="modal").frdata
+    assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
+    with pytest.raises(ValueError, match="method"):
+        vm.frequency_response(83.3, f, outs, method="banded")

@@ -680,7 +680,7 @@ class VerticalModel:
                                                + self.E[None]))
 
     def frequency_response(self, speed: float, frequencies_hz, outputs=None, *,
-                           delay: str = "exact", order: int = 6, method: str = "modal"):
+                           delay: str = "exact", order: int = 6, method: str = "auto"):
         """Transfer functions from the track at the leading wheelset to named outputs.
 
         Parameters
@@ -697,10 +697,15 @@ class VerticalModel:
             ``"pade"``: the per-gap Padé cascade of :meth:`state_space` (for comparison).
         order : int
             Padé order for ``delay="pade"``.
-        method : {"modal", "direct"}
-            ``"modal"`` (default): modal superposition from one eigen-decomposition (cached),
-            two matrix products for all frequencies. ``"direct"``: a batched complex solve of
-            ``(K - w^2 M + j w C) q = (j w D + E) e`` per frequency (no Python loop).
+        method : {"auto", "modal", "direct", "sparse"}
+            ``"modal"``: modal superposition from one eigen-decomposition (cached), two
+            matrix products for all frequencies; its cost per frequency grows as
+            (outputs x modes), i.e. n² for all outputs of an n-car consist. ``"direct"``: a
+            batched dense complex solve of ``(K - w^2 M + j w C) q = (j w D + E) e`` per
+            frequency (no Python loop). ``"sparse"``: one sparse LU of the block-banded
+            dynamic stiffness per frequency and sparse output rows, so the cost grows about
+            linearly with the number of cars. ``"auto"`` (default): ``"modal"`` up to 360
+            coordinates (about 120 cars, where the two cost the same), ``"sparse"`` above.
 
         Returns
         -------
@@ -726,8 +731,12 @@ class VerticalModel:
             ph = np.array(blocks)
         else:
             raise ValueError(f"delay must be 'exact' or 'pade', got {delay!r}")
+        if method == "auto":
+            method = "modal" if self.n_dof <= 360 else "sparse"
         if method == "modal":
             H = self._modal_response(rows, w, ph)
+        elif method == "sparse":
+            H = self._sparse_response(rows, w, ph)
         elif method == "direct":
             # Sum the delayed wheelset inputs first: one right-hand side per frequency.
             def rhs(sl, ww):
@@ -737,11 +746,33 @@ class VerticalModel:
 
             H = rows @ self._solve(w, rhs)[:, 0, :]
         else:
-            raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
+            raise ValueError(
+                f"method must be 'auto', 'modal', 'direct' or 'sparse', got {method!r}"
+            )
         H = H * ((1j * w)[None, :] ** orders[:, None])
         return control.FrequencyResponseData(H[:, None, :], w, inputs=["z_track"],
                                              outputs=[signal_name(n) for n in names],
                                              name="vertical_" + _speed_tag(v))
+
+    def _sparse_response(self, rows: np.ndarray, w: np.ndarray, ph: np.ndarray) -> np.ndarray:
+        """Displacement responses by one sparse LU per frequency (cost ~ linear in n).
+
+        The coordinates of a chain of cars couple only neighbours, so ``K - w^2 M + j w C``
+        is sparse with a bandwidth independent of the consist length; the delayed inputs are
+        summed into one right-hand side first.
+        """
+        import scipy.sparse as sps
+        from scipy.sparse.linalg import splu
+
+        Ms, Cs, Ks = (sps.csc_matrix(m) for m in (self.M, self.C, self.K))
+        R = sps.csr_matrix(rows)
+        forcing_d, forcing_e = self.D @ ph, self.E @ ph  # (n, nf)
+        out = np.empty((rows.shape[0], w.size), dtype=complex)
+        for i, ww in enumerate(w):
+            Z = (Ks - ww * ww * Ms + 1j * ww * Cs).tocsc()
+            q = splu(Z).solve(1j * ww * forcing_d[:, i] + forcing_e[:, i])
+            out[:, i] = R @ q
+        return out
 
     def _modal_response(self, rows: np.ndarray, w: np.ndarray, ph: np.ndarray) -> np.ndarray:
         """Displacement responses by modal superposition of the first-order system.
