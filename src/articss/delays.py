@@ -32,6 +32,7 @@ __all__ = [
     "delay_frequency_response",
     "pade_frequency_response",
     "pade_phase_limit",
+    "series_matrices",
 ]
 
 
@@ -98,8 +99,19 @@ def _sections(order: int, tau: float):
     return secs
 
 
-def _series(first, second):
-    """``second(first(u))`` for SISO-chainable ``(A, B, C, D)`` tuples (second has 1 input)."""
+def series_matrices(first, second):
+    """``second(first(u))`` for chainable ``(A, B, C, D)`` tuples (``second`` has one input).
+
+    Parameters
+    ----------
+    first, second : tuple of numpy.ndarray
+        ``(A, B, C, D)`` of the two blocks; ``first``'s output drives ``second``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(A, B, C, D)`` of the series connection, states of ``first`` first.
+    """
     A1, B1, C1, D1 = first
     A2, B2, C2, D2 = second
     n1, n2 = A1.shape[0], A2.shape[0]
@@ -118,7 +130,7 @@ def _block(tau: float, order: int):
     secs = _sections(order, tau)
     out = secs[0]
     for s in secs[1:]:
-        out = _series(out, s)
+        out = series_matrices(out, s)
     return out
 
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from .delays import series_matrices
 from .ride import rms_from_psd, third_octave_rms
 from .vertical import VerticalModel, _check_speed, signal_name
 
@@ -315,13 +316,9 @@ def h2_rms(model: VerticalModel, speed: float, spectrum, outputs, order: int = 6
 
 
 def _series(first, second):
-    """``second(first(u))`` for SISO state-space systems, as matrices (names not needed)."""
-    A1, B1, C1, D1 = (np.asarray(m) for m in (first.A, first.B, first.C, first.D))
-    A2, B2, C2, D2 = (np.asarray(m) for m in (second.A, second.B, second.C, second.D))
-    n1, n2 = A1.shape[0], A2.shape[0]
-    A = np.zeros((n1 + n2, n1 + n2))
-    A[:n1, :n1], A[n1:, :n1], A[n1:, n1:] = A1, B2 @ C1, A2
-    return control.ss(A, np.vstack([B1, B2 @ D1]), np.hstack([D2 @ C1, C2]), D2 @ D1)
+    """``second(first(u))`` for SISO state-space systems (names not needed)."""
+    mats = [tuple(np.asarray(m) for m in (x.A, x.B, x.C, x.D)) for x in (first, second)]
+    return control.ss(*series_matrices(*mats))
 
 
 # ---------------------------------------------------------------------- time domain

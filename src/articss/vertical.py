@@ -32,7 +32,7 @@ import numpy as np
 from .assembly import Assembler, check_finite, combine
 from .checks import check_speed as _check_speed
 from .consist import Consist, _end_offset
-from .delays import delay_cascade_matrices
+from .delays import delay_cascade_matrices, series_matrices
 from .signals import signal_name
 
 __all__ = [
@@ -619,7 +619,7 @@ class VerticalModel:
             inputs = ["z_track"]
             if prefilter is not None:
                 pf = _prefilter_matrices(prefilter)
-                As, Bs, Cs, Ds = _series_matrices(pf[:4], (As, Bs, Cs, Ds))
+                As, Bs, Cs, Ds = series_matrices(pf[:4], (As, Bs, Cs, Ds))
                 states_s = pf[4] + states_s
                 inputs = pf[5]
             tag = f"pade{order}_" + _speed_tag(v)
@@ -854,18 +854,6 @@ def _prefilter_matrices(sys):
     if np.any(D != 0):
         raise ValueError("prefilter must be strictly proper (D = 0) at its z_track output")
     return A, B, C, D, [f"{s}" for s in sys.state_labels], list(sys.input_labels)
-
-
-def _series_matrices(first, second):
-    """``second(first(w))`` as matrices (first has one output)."""
-    A1, B1, C1, D1 = first
-    A2, B2, C2, D2 = second
-    n1, n2 = A1.shape[0], A2.shape[0]
-    A = np.zeros((n1 + n2, n1 + n2))
-    A[:n1, :n1] = A1
-    A[n1:, :n1] = B2 @ C1
-    A[n1:, n1:] = A2
-    return A, np.vstack([B1, B2 @ D1]), np.hstack([D2 @ C1, C2]), D2 @ D1
 
 
 def _speed_tag(v: float) -> str:
