@@ -706,6 +706,24 @@ def _newton_root(lo: _Sample, hi: _Sample, f: Callable[[float], _Sample], thr: f
     return float(x), (lo if abs(fa) < abs(fb) else hi)
 
 
+def _unstable_ranges(crossings, vmin_kmh: float, unstable_at_vmin: bool) -> list[tuple]:
+    """Unstable speed intervals from sorted ``(speed_kmh, rising)`` crossings.
+
+    An interval still open at the end has ``None`` as its upper bound (unstable up to vmax).
+    """
+    ranges = []
+    start = vmin_kmh if unstable_at_vmin else None
+    for v, rising in crossings:
+        if rising:
+            start = v
+        elif start is not None:
+            ranges.append((float(start), float(v)))
+            start = None
+    if start is not None:
+        ranges.append((float(start), None))
+    return ranges
+
+
 def critical_speed(
     model_or_consist,
     vmin_kmh: float = 20.0,
@@ -833,16 +851,7 @@ def _adaptive_search(model, engine, vmin_kmh, vmax_kmh, tol_kmh, step_max, progr
             v, s = _newton_root(a, b, f, thr, tol_kmh)
             crossings.append((v, b.alpha > thr, s))
     at_vmin = out[0].alpha > thr
-    ranges = []
-    start = vmin_kmh if at_vmin else None
-    for v, rising, _ in crossings:
-        if rising:
-            start = v
-        elif start is not None:
-            ranges.append((float(start), float(v)))
-            start = None
-    if start is not None:
-        ranges.append((float(start), None))
+    ranges = _unstable_ranges([(v, r) for v, r, _ in crossings], vmin_kmh, at_vmin)
     if not ranges:
         return CriticalSpeedResult(None, None, None, None, None, vmin_kmh, vmax_kmh, (), False,
                                    count[0], engine.name)
@@ -898,17 +907,7 @@ def _critical_speed_scan(model, vmin_kmh, vmax_kmh, tol_kmh, step_kmh, progress)
         return brentq(lambda v: alpha(v) - _RE_TOL, lo, hi, xtol=tol_kmh)
 
     crossings = [(root(lo, hi), rising) for lo, hi, rising in events]
-    ranges = []
-    start = vmin_kmh if unstable(vals[0][0]) else None
-    for v, rising in crossings:
-        if rising:
-            start = v
-        elif start is not None:
-            ranges.append((float(start), float(v)))
-            start = None
-    if start is not None:
-        ranges.append((float(start), None))
-
+    ranges = _unstable_ranges(crossings, vmin_kmh, unstable(vals[0][0]))
     if not ranges:
         return CriticalSpeedResult(None, None, None, None, None, vmin_kmh, vmax_kmh, (), False,
                                    count[0], "scan")
