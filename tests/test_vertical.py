@@ -367,3 +367,23 @@ def test_sparse_frequency_response_matches_modal(n):
     assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
     with pytest.raises(ValueError, match="method"):
         vm.frequency_response(83.3, f, outs, method="banded")
+
+
+def test_force_inputs_match_dynamic_stiffness():
+    """Actuator forces (joint <-> truck) in the exported state space equal the second-order
+    solve (K - w^2 M + j w C)^-1 F, displacement and acceleration outputs alike."""
+    vm = articss.vertical_model(articss.articulated(3))
+    names, F = vm.force_inputs()
+    assert names == ("truck1.z_force", "truck2.z_force", "truck3.z_force", "truck4.z_force")
+    outs = ["joint2.z", "car1.z_acc"]
+    sys = vm.state_space(delay=None, outputs=outs, forces=True)
+    assert sys.input_labels[-4:] == ["truck1_z_force", "truck2_z_force", "truck3_z_force",
+                                    "truck4_z_force"]
+    names_o, rows, _ = vm._resolve_outputs(outs)
+    M, C, K = vm.matrices()
+    for f in (0.5, 1.5, 6.0):
+        w = 2 * np.pi * f
+        Hq = np.linalg.solve(K - w**2 * M + 1j * w * C, F)
+        expect = np.vstack([rows[0] @ Hq, -(w**2) * (rows[1] @ Hq)])
+        got = np.asarray(sys(1j * w))[:, -4:]
+        assert np.allclose(got, expect, rtol=1e-9, atol=1e-12 * np.abs(expect).max())

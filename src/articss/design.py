@@ -781,9 +781,8 @@ def actuated_plant(vmodel, speed: float, track, outputs=None, order: int = 6):
 
     One actuator per truck, ``truckK_z_force`` (N): a force between joint K (the car-body
     ends resting on truck K) and the centre of truck K, pushing the joint up and the truck
-    down, i.e. in parallel with the secondary suspension. The vertical model has no force
-    inputs, so they are added here from its mass matrix and coordinate labels only: the
-    generalised force is ``J^T u`` with ``J = e_jointK - e_truckK``.
+    down, i.e. in parallel with the secondary suspension
+    (:meth:`articss.vertical.VerticalModel.force_inputs`).
 
     Parameters
     ----------
@@ -811,38 +810,11 @@ def actuated_plant(vmodel, speed: float, track, outputs=None, order: int = 6):
     if not trucks:
         raise ValueError("no truck carries a joint: the actuator layout needs articulated trucks")
     meas = [f"joint{t.joint}.z_vel" for t in trucks]
-    pos = [p[:-4] for p in perf if p.endswith("_acc")]
     sys = vmodel.state_space(float(speed), delay="pade", order=order, outputs=perf + meas,
-                             prefilter=spec.shaping_filter(float(speed)))
-    # Rows of the performance outputs over q, read from their displacement counterparts
-    # (position outputs are C = [0 row 0 0] in the exported system).
-    states = list(sys.state_labels)
-    n = vmodel.n_dof
-    iq = [states.index(lab) for lab in vmodel.dof_labels]
-    ix2 = [states.index(lab + "_dot") for lab in vmodel.dof_labels]
-    J = np.zeros((n, len(trucks)))
-    for k, t in enumerate(trucks):
-        J[vmodel.dof_index(f"joint{t.joint}.z"), k] = 1.0
-        J[vmodel.dof_index(f"{t.name}.z"), k] = -1.0
-    MiJ = np.linalg.solve(vmodel.M, J)
-    Bu = np.zeros((sys.nstates, len(trucks)))
-    # x2 = q' - M^-1 D u_track, so x2' = M^-1 (-C q' - K q + E u_track + J u): force enters x2'.
-    Bu[ix2] = MiJ
-    Du = np.zeros((sys.noutputs, len(trucks)))
-    if pos:
-        psys = vmodel.state_space(float(speed), delay="pade", order=order, outputs=pos,
-                                  prefilter=spec.shaping_filter(float(speed)))
-        rows = np.asarray(psys.C)[:, iq]
-        j = 0
-        for i, p in enumerate(perf):
-            if p.endswith("_acc"):
-                Du[i] = rows[j] @ MiJ  # acceleration sees the force directly
-                j += 1
-    force = [f"{t.name}_z_force" for t in trucks]
-    B = np.hstack([np.asarray(sys.B), Bu])
-    D = np.hstack([np.asarray(sys.D), Du])
-    return control.ss(sys.A, B, sys.C, D, inputs=list(sys.input_labels) + force,
-                      outputs=list(sys.output_labels), states=states, name="actuated_consist")
+                             prefilter=spec.shaping_filter(float(speed)), forces=True)
+    return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=list(sys.input_labels),
+                      outputs=list(sys.output_labels), states=list(sys.state_labels),
+                      name="actuated_consist")
 
 
 @dataclass(frozen=True)

@@ -559,8 +559,31 @@ class VerticalModel:
                 Dd[i] = o @ MiD
         return A, B, Cv, Dv, Dd
 
+    def force_inputs(self) -> tuple[tuple[str, ...], np.ndarray]:
+        """Vertical force actuators, one per truck carrying a joint (for suspension design).
+
+        Actuator ``truckK.z_force`` (N) acts between joint K (the car-body ends resting on
+        truck K) and the centre of truck K, pushing the joint up and the truck down: in
+        parallel with the secondary suspension. Its generalised force is ``J^T u`` with
+        ``J = e_jointK - e_truckK``.
+
+        Returns
+        -------
+        names : tuple of str
+            ``("truck1.z_force", ...)``.
+        F : numpy.ndarray
+            ``n_dof x n_actuators`` generalised-force matrix.
+        """
+        trucks = [t for t in self.consist.trucks if t.joint is not None]
+        F = np.zeros((self.n_dof, len(trucks)))
+        for k, t in enumerate(trucks):
+            F[self.dof_index(f"joint{t.joint}.z"), k] = 1.0
+            F[self.dof_index(f"{t.name}.z"), k] = -1.0
+        return tuple(f"{t.name}.z_force" for t in trucks), F
+
     def state_space(self, speed: float | None = None, delay: str | None = None, order: int = 6,
-                    outputs: Sequence[str] | str | None = None, prefilter=None):
+                    outputs: Sequence[str] | str | None = None, prefilter=None,
+                    forces: bool = False):
         """Export the model as a named ``control.StateSpace``.
 
         Parameters
@@ -582,6 +605,9 @@ class VerticalModel:
             the consist, e.g. ``spectrum.shaping_filter(speed)``; its input becomes the input
             of the result. Because the prefilter output has no feedthrough, its derivative is
             available from its states, so truck accelerations become proper.
+        forces : bool
+            Append the force-actuator inputs of :meth:`force_inputs` (``truckK_z_force``, N)
+            after the track input(s); accelerations see them directly (feedthrough).
 
         Returns
         -------
@@ -643,6 +669,21 @@ class VerticalModel:
         # y = Cv xv + Dv u + Dd u',  u = Cs xs + Ds w,  u' = Cs (As xs + Bs w)  (Dd Ds = 0)
         C = np.hstack([D_v @ Cs + D_d @ Cs @ As, C_v])
         Dm = D_v @ Ds + D_d @ Cs @ Bs
+        if forces:
+            # Forces do not pass through the input-derivative term D u', so they enter the
+            # x2 = q' - M^-1 D u equation only, and accelerations see M^-1 F directly.
+            f_names, F = self.force_inputs()
+            MiF = self._minv @ F
+            n = self.n_dof
+            Bf = np.zeros((A.shape[0], F.shape[1]))
+            Bf[ns + n:] = MiF
+            Df = np.zeros((len(names), F.shape[1]))
+            for i, (o, k) in enumerate(zip(rows, orders, strict=True)):
+                if k == 2:
+                    Df[i] = o @ MiF
+            B = np.hstack([B, Bf])
+            Dm = np.hstack([Dm, Df])
+            inputs = list(inputs) + [signal_name(nm) for nm in f_names]
         return control.ss(A, B, C, Dm, inputs=inputs, outputs=[signal_name(n) for n in names],
                           states=states_s + states_v, name=f"vertical_{tag}")
 
