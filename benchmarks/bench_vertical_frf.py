@@ -50,11 +50,6 @@ def case(n: int, nf: int = 2000, baseline: bool = True, method: str = "auto"):
 def main() -> int:
     args = parser(__doc__).parse_args()
     print(machine())
-    try:
-        import articss.vertical  # noqa: F401
-    except ImportError as exc:  # the vertical model is another developer's work in progress
-        print(f"vertical model not available ({exc}); skipped")
-        return 0
     n_list = [3] if args.quick else [10]
     ok = True
     for n in n_list:

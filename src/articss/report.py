@@ -52,8 +52,8 @@ __all__ = ["REPORT_VALUES", "ReportResult", "ReportError", "ItemError", "write_r
 G = 9.80665
 
 # ------------------------------------------------------------------------------------------
-# The report's own values, by figure/table. Mirrors docs/validation.md (the lead keeps both in
-# step); every entry cites where the report states it. Figures whose curves were lost in the
+# The report's own values, by figure/table. Mirrors docs/validation.md (keep both in step);
+# every entry cites where the report states it. Figures whose curves were lost in the
 # OCR carry the statements the text makes about them.
 # ------------------------------------------------------------------------------------------
 REPORT_VALUES: Mapping = MappingProxyType({
