@@ -132,7 +132,7 @@ def cmd_stability(args) -> None:
         "frequency_hz": res.frequency_hz,
         "damping_ratio": res.damping_ratio,
         "largest_element": res.largest_element,
-        "dof": None,
+        "dof": len(dof_labels(consist)),
         "kinematic_frequency_wheelset_hz": fw,
         "kinematic_frequency_truck_hz": ft,
         "kinematic_frequency_truck_creep_hz": ft_creep,
@@ -143,7 +143,6 @@ def cmd_stability(args) -> None:
         "consist": consist.describe(),
         "message": res.message,
     }
-    obj["dof"] = len(dof_labels(consist))
     lines = [f"{consist.describe()} ({obj['dof']} DOF)", res.message]
     if res.speed_kmh is not None:
         lines.append(f"  damping ratio at critical speed: {res.damping_ratio:.2e}")

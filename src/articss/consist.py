@@ -27,7 +27,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from .parameters import ParameterError, Parameters, load_parameters
+from .parameters import TRUCK_KEYS, Parameters, load_parameters
 
 __all__ = [
     "Car",
@@ -250,9 +250,7 @@ class Consist:
 
 
 def _check_n(n) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int,)) and not (
-        hasattr(n, "__index__")
-    ):
+    if isinstance(n, bool) or not hasattr(n, "__index__"):  # ints and numpy integers only
         raise ConsistError(f"number of cars must be an integer >= 1, got {n!r}")
     n = int(n)
     if n < 1:
@@ -277,22 +275,13 @@ class _Builder:
 
     def _truck_values(self, kind: str, end: bool, w_app: float | None = None) -> dict:
         if kind == "conventional":
-            vals = dict(self.p.truck(1, 1))
             # Element overrides address articulated trucks only: take base values.
-            vals = {k: self.p[k] for k in vals}
+            vals = {k: self.p[k] for k in TRUCK_KEYS if k in self.p.values}
             vals["w_app"] = w_app
             return vals
         self.art_truck += 1
         vals = self.p.truck(self.art_truck, self.n_art_trucks)
-        explicit = self.p.elements
-        tags = [str(self.art_truck)]
-        if self.art_truck == 1:
-            tags.append("first")
-        if self.art_truck == self.n_art_trucks:
-            tags.append("last")
-        set_here = set()
-        for t in tags:
-            set_here |= set(explicit.get(f"truck.{t}", {}))
+        set_here = self.p.overridden("truck", self.art_truck, self.n_art_trucks)
         if end:
             for key, end_key in (
                 ("w_app", "w_app_end"),
@@ -337,7 +326,7 @@ class _Builder:
                 self.art_car += 1
                 cv = self.p.car(self.art_car, self.n_art_total)
                 s_f, s_r = cv["s_f"], cv["s_r"]
-                explicit = self._explicit("car", self.art_car, self.n_art_total)
+                explicit = self.p.overridden("car", self.art_car, self.n_art_total)
                 if ends == "II" and i == 0 and "s_f" not in explicit:
                     s_f = self.p["s_end"]
                 if ends == "II" and i == n - 1 and "s_r" not in explicit:
@@ -351,23 +340,12 @@ class _Builder:
         self.x_next = x
         return first_car, len(self.cars)
 
-    def _explicit(self, kind: str, idx: int, count: int) -> set:
-        tags = [str(idx)]
-        if idx == 1:
-            tags.append("first")
-        if idx == count:
-            tags.append("last")
-        out = set()
-        for t in tags:
-            out |= set(self.p.elements.get(f"{kind}.{t}", {}))
-        return out
-
     def _joint_mass(self, i: int, n: int, ends: str) -> float:
         # Each articulated truck carries one joint, so they share their numbering.
         count = self.n_art_trucks
         idx = self.art_truck
         vals = self.p.joint(idx, count)
-        explicit = self._explicit("joint", idx, count)
+        explicit = self.p.overridden("joint", idx, count)
         if ends == "II" and i in (0, n) and "m_j" not in explicit:
             return self.p["m_j_end"]
         return vals["m_j"]
@@ -501,8 +479,5 @@ def mixed(blocks: Sequence, params: Parameters | None = None) -> Consist:
         if kind == "C":
             b.x_next = last_car.x_cg + last_car.s_r
     model = "mixed" if len(kinds) > 1 or kinds[0][0] == "C" else "II"
-    try:
-        return Consist(tuple(b.cars), tuple(b.trucks), tuple(b.joints), tuple(b.couplers), model,
-                       params)
-    except ParameterError as exc:  # pragma: no cover - defensive
-        raise ConsistError(str(exc)) from None
+    return Consist(tuple(b.cars), tuple(b.trucks), tuple(b.joints), tuple(b.couplers), model,
+                   params)

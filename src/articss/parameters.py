@@ -276,15 +276,28 @@ class Parameters:
             raise ParameterError(f"{kind} index {index} out of range 1..{count}")
         keys = _ELEMENT_KEYS[kind]
         out = {k: self[k] for k in keys if k in self.values}
-        # Order: first/last, then the explicit index, so "car.3" beats "car.last" for n = 3.
-        tags = []
-        if index == 1:
-            tags.append("first")
-        if index == count:
-            tags.append("last")
-        tags.append(str(index))
-        for tag in tags:
+        for tag in _tags(index, count):
             out.update(self.elements.get(f"{kind}.{tag}", {}))
+        return out
+
+    def overridden(self, kind: str, index: int, count: int) -> set[str]:
+        """Keys set explicitly for one element by ``[kind.N]``, ``[kind.first]``/``[kind.last]``.
+
+        Parameters
+        ----------
+        kind : {"car", "truck", "joint"}
+        index : int
+            1-based element number.
+        count : int
+            Number of such elements.
+
+        Returns
+        -------
+        set of str
+        """
+        out: set[str] = set()
+        for tag in _tags(index, count):
+            out |= set(self.elements.get(f"{kind}.{tag}", {}))
         return out
 
     def car(self, index: int, count: int) -> dict[str, float]:
@@ -374,6 +387,18 @@ class Parameters:
 
     def __repr__(self) -> str:
         return f"Parameters(source={self.source!r}, {len(self.values)} values)"
+
+
+def _tags(index: int, count: int) -> list[str]:
+    """Section tags that address element ``index`` of ``count``, weakest first, so that an
+    explicit ``car.3`` beats ``car.last`` for a 3-car consist."""
+    tags = []
+    if index == 1:
+        tags.append("first")
+    if index == count:
+        tags.append("last")
+    tags.append(str(index))
+    return tags
 
 
 def _apply(key: str, value, values: dict, sections: dict, elements: dict) -> None:

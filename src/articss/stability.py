@@ -20,6 +20,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import brentq, minimize_scalar
 
+from .checks import check_speed as _check_speed
 from .consist import Consist
 
 __all__ = [
@@ -209,16 +210,6 @@ def _make_mode(lam: complex, vec: np.ndarray, labels) -> Mode:
     zeta = -lam.real / mag if mag > 0 else 1.0
     return Mode(complex(lam), mag / (2 * np.pi), abs(lam.imag) / (2 * np.pi), float(zeta), shape,
                 labels[k], tuple(labels))
-
-
-def _check_speed(speed) -> float:
-    try:
-        v = float(speed)
-    except (TypeError, ValueError):
-        raise ValueError(f"speed must be a number (m/s), got {speed!r}") from None
-    if not np.isfinite(v) or v <= 0:
-        raise ValueError(f"speed must be finite and > 0 m/s, got {speed!r}")
-    return v
 
 
 def _as_model(model_or_consist):
