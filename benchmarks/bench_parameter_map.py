@@ -4,6 +4,8 @@ Map: conicity x yaw damping ``c_jtm`` (``c_jtf`` linked to it). Baseline: the sa
 the original fixed-grid search (``method="scan"``), timed on a sample of points and scaled to
 the map size (running it in full would take ~10x longer). articss: ``studies.grid`` with the
 default method, joblib processes on every core (BLAS limited to one thread per worker).
+Agreement: the sampled points against the scan (0.05 km/h) and against the scan with its root
+refined to 1e-4 km/h (0.01 km/h, the search tolerance); exit 1 otherwise.
 The dask part runs the identical call inside ``joblib.parallel_backend("dask")`` on a local
 ``distributed`` cluster; without dask installed it says so and is skipped.
 """
@@ -17,7 +19,10 @@ import numpy as np
 from _common import machine, parser
 
 from articss import studies
+from articss.consist import articulated
+from articss.lateral import lateral_model
 from articss.parameters import load_parameters
+from articss.stability import critical_speed
 
 
 def axes(size: int) -> dict:
@@ -48,21 +53,32 @@ def main() -> int:
                                    "c_jtf": ax["c_jtm"][j]}, method="scan")
            for i, j in zip(idx, idx[::-1], strict=True)]
     t_pt = (time.perf_counter() - t) / sample
+    # Agreement: the same points by the reference scan with its Brent root refined to 1e-4
+    # km/h (at its default 0.01 km/h the scan itself is only that accurate), held to 0.01.
+    tight = [critical_speed(lateral_model(articulated(10, "II", load_parameters().replace(
+        conicity=ax["conicity"][i], c_jtm=ax["c_jtm"][j], c_jtf=ax["c_jtm"][j]))),
+        method="scan", tol_kmh=1e-4).speed_kmh for i, j in zip(idx, idx[::-1], strict=True)]
     grid = table.grid()
-    diffs = [abs((grid[i, j] if np.isfinite(grid[i, j]) else -1)
-                 - (r["critical_speed_kmh"] if r["critical_speed_kmh"] is not None else -1))
-             for (i, j), r in zip(zip(idx, idx[::-1], strict=True), ref, strict=True)]
-    ok = max(diffs) <= 0.05
+
+    def diff(a, b):
+        return abs((a if a is not None and np.isfinite(a) else -1) - (-1 if b is None else b))
+
+    pairs = list(zip(idx, idx[::-1], strict=True))
+    diffs = [diff(grid[i, j], r["critical_speed_kmh"]) for (i, j), r in zip(pairs, ref,
+                                                                             strict=True)]
+    tdiffs = [diff(grid[i, j], r) for (i, j), r in zip(pairs, tight, strict=True)]
+    ok = max(diffs) <= 0.05 and max(tdiffs) <= 0.01
+    agree = (f"max |diff| {max(diffs):.4f} km/h vs method='scan', {max(tdiffs):.5f} km/h vs "
+             f"'scan' refined to 1e-4 km/h ({sample} points) {'OK' if ok else 'FAIL'}")
     n_pts = size * size
     if args.quick:
-        print(f"map {size}x{size}: agreement with method='scan' on {sample} points, max |diff| "
-              f"{max(diffs):.3f} km/h {'OK' if ok else 'FAIL'}")
+        print(f"map {size}x{size}: agreement: {agree}")
     else:
         t_base = t_pt * n_pts
         print(f"map {size}x{size} ({n_pts} points): baseline (scan, serial, extrapolated from "
               f"{sample} points) {t_base:.0f} s, articss grid {t_map:.1f} s "
-              f"({t_map / n_pts * 1e3:.0f} ms per point), ratio {t_base / t_map:.1f}x, "
-              f"max |diff| {max(diffs):.3f} km/h {'OK' if ok else 'FAIL'}")
+              f"({t_map / n_pts * 1e3:.1f} ms per point), ratio {t_base / t_map:.1f}x; "
+              f"target < 60 s: {'met' if t_map < 60 else 'not met'}; {agree}")
     try:
         import joblib
         from dask.distributed import Client, LocalCluster

@@ -45,6 +45,15 @@ def test_sparse_matches_dense(n):
     _same(critical_speed(m, method="sparse"), critical_speed(m, method="dense"))
 
 
+def test_sparse_matches_dense_with_scaling():
+    """30 cars: long enough for the sparse search to scale the hunting band (skin effect,
+    ``articss.skin``), short enough for the dense answer to be exact (condition ~1e4)."""
+    m = _model(30)
+    sparse = critical_speed(m, method="sparse", first_crossing_only=True)
+    _same(sparse, critical_speed(m, method="dense", first_crossing_only=True))
+    assert sparse.largest_element == "truck30.y"
+
+
 def test_baseline_answer_kept():
     r = critical_speed(_model(10))
     assert r.method == "dense"

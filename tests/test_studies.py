@@ -75,3 +75,69 @@ def test_empty_inputs():
         studies.sweep("conicity", [])
     with pytest.raises(ValueError):
         studies.grid({})
+
+
+def test_parallel_chunks_match_serial():
+    """Parallel tasks carry several points each (one BLAS limit per task): same table."""
+    axes = {"conicity": [0.02, 0.03, 0.04, 0.05], "c_jtm": [1e5, 2e5, 3e5, 4e5]}
+    seen = []
+    par = studies.grid(axes, n_cars=2, n_jobs=2, progress=seen.append)
+    ser = studies.grid(axes, n_cars=2, n_jobs=1)
+    for col in ("critical_speed_kmh", "frequency_hz", "damping_ratio"):
+        assert np.array_equal(par[col], ser[col], equal_nan=True)
+    assert list(par["largest_element"]) == list(ser["largest_element"])
+    assert seen == sorted(seen) and seen[-1] == 1.0 and len(seen) < 16  # per task
+
+
+def _map_model(conicity, yaw):
+    import articss
+
+    p = articss.load_parameters()
+    c = yaw * p["c_jtm"]
+    return articss.lateral_model(articss.articulated(
+        10, "II", p.replace(conicity=conicity, c_jtm=c, c_jtf=c)))
+
+
+# Goal-4 map points: two corners (a flat mode at -0.094 1/s is the rightmost eigenvalue
+# below the crossing at the first) and the inside.
+MAP_POINTS = [(0.06, 0.25), (0.02, 2.0), (0.04, 1.0)]
+
+
+@pytest.mark.parametrize("conicity, yaw", MAP_POINTS)
+def test_map_point_placement_changes_cost_only(monkeypatch, conicity, yaw):
+    """The first unstable sample is placed just past the predicted crossing: fewer solves,
+    the same answer as the search without that placement (and as the reference scan)."""
+    from articss import stability
+
+    m = _map_model(conicity, yaw)
+    fast = stability.critical_speed(m, first_crossing_only=True)
+    monkeypatch.delattr(stability._DenseSpectrum, "crossing")
+    plain = stability.critical_speed(m, first_crossing_only=True)
+    assert fast.evaluations < plain.evaluations
+    assert fast.speed_kmh == pytest.approx(plain.speed_kmh, abs=1e-6)
+    assert fast.frequency_hz == pytest.approx(plain.frequency_hz, abs=1e-4)
+    assert fast.largest_element == plain.largest_element
+    assert abs(fast.damping_ratio) < 1e-5
+    ref = stability.critical_speed(m, method="scan", tol_kmh=1e-4)
+    assert fast.speed_kmh == pytest.approx(ref.speed_kmh, abs=0.01)
+
+
+def test_newton_uses_the_unstable_end_when_the_stable_end_is_flat(monkeypatch):
+    """Below the crossing at a map corner the rightmost eigenvalue is a flat mode: Newton
+    from the unstable end's crossing eigenvalue replaces three bisections."""
+    from articss import stability
+
+    monkeypatch.delattr(stability._DenseSpectrum, "crossing")
+    r = stability.critical_speed(_map_model(0.06, 0.25), first_crossing_only=True)
+    assert r.evaluations <= 7  # was 9 with bisection
+    assert r.speed_kmh == pytest.approx(244.0742, abs=1e-3)
+
+
+def test_limit_blas_off_is_identical():
+    import articss
+    from articss.stability import critical_speed
+
+    m = articss.lateral_model(articss.articulated(2))
+    a, b = critical_speed(m), critical_speed(m, limit_blas=False)
+    assert (a.speed_kmh, a.frequency_hz, a.evaluations) == (b.speed_kmh, b.frequency_hz,
+                                                            b.evaluations)

@@ -228,6 +228,25 @@ def _fo(model) -> FirstOrder:
     return model.first_order() if hasattr(model, "first_order") else first_order(model)
 
 
+def _warn_skin(model, what: str) -> None:
+    """Warn when a dense, unscaled eigen-solve cannot be trusted: the hunting eigenvalues'
+    condition number grows ~exp(0.016 x length) (skin effect, :mod:`articss.skin`); past
+    ``_SKIN_WARN`` (~1300 m, ~70 cars; ~1e9) rounding moves them by ~1e-6 1/s and more."""
+    if getattr(model, "consist", None) is None:
+        return
+    from .skin import dof_positions
+
+    length = float(np.ptp(dof_positions(model)))
+    if length * _SKIN_MIN_RATE > _SKIN_WARN:
+        import warnings
+
+        warnings.warn(
+            f"{what}: the hunting eigenvalues of a {length:.0f} m consist are too "
+            "ill-conditioned for an unscaled dense eigen-solve (skin effect, see "
+            "docs/performance.md); critical_speed(method='sparse') scales them",
+            RuntimeWarning, stacklevel=3)
+
+
 def modes(model, speed: float) -> ModalResult:
     """Eigenvalues, frequencies, damping ratios and mode shapes at a forward speed.
 
@@ -245,6 +264,7 @@ def modes(model, speed: float) -> ModalResult:
     """
     model = _as_model(model)
     v = _check_speed(speed)
+    _warn_skin(model, "modes")
     fo = _fo(model)
     with _blas_limits():
         lam, vec = np.linalg.eig(fo.A(v))
@@ -376,6 +396,20 @@ _WATCH = 1.5
 #: Default largest adaptive step (km/h) of the dense and sparse methods.
 _STEP_MAX = 60.0
 _MIN_WATCHED = 4
+# Dense method: iterations of the one-branch Newton that places the first unstable sample
+# just past a crossing (eigenvalue refinement per speed, and speeds); 2-4 of each suffice.
+_TRACK_ITER = 8
+# Sparse method, per shift: the similarity scaling is corrected until the rightmost
+# eigenvector's amplitude varies by less than exp(_SKIN_SPREAD) = 1e3 along the train (the
+# eigenvalue condition number then stays near that of a 10-car consist), at most _SKIN_ITER
+# solves per shift and speed.
+_SKIN_SPREAD = 7.0
+_SKIN_ITER = 4
+# Consists shorter than _SKIN_SPREAD / _SKIN_MIN_RATE (~470 m, ~25 cars) are never scaled: at
+# the baseline's skin rate (0.015-0.02 1/m) their condition numbers stay below ~1e3.
+_SKIN_MIN_RATE = 0.015
+_NCV = 60
+_SKIN_WARN = 20.0
 
 
 @dataclass
@@ -435,51 +469,183 @@ def _quadratic_derivative(lam, solve, solve_h, M, C, dC, n, rng):
 
 class _DenseSpectrum:
     """Dense back end: all eigenvalues by ``eigvals`` (no eigenvectors), derivatives of the
-    watched ones from an ``n x n`` complex LU of the quadratic matrix (not ``2n x 2n`` eig)."""
+    watched ones from a complex LU of the ``n x n`` quadratic matrix (not a ``2n x 2n`` eig).
+
+    A consist is a chain, so in a bandwidth-reducing (reverse Cuthill-McKee) order of the
+    coordinates ``Q(lam) = lam^2 M + lam C + K`` is banded (10 cars: bandwidth 14 of 98); its
+    LU is then banded (``zgbtrf``, a third of the dense ``zgetrf``), else dense. The order
+    changes rounding only. All watched matrices ``Q(lam)`` of a speed are formed by one
+    matrix product, and inverse iteration starts from one fixed random vector, so a sample
+    is a pure function of its speed (not of the order in which speeds are evaluated).
+    """
 
     name = "dense"
 
     def __init__(self, model):
-        self.fo = _fo(model)
-        self.M, self.K = np.asarray(model.M), np.asarray(model.K)
-        self.C0, self.C1, self.C2 = (np.asarray(model.C0), np.asarray(model.C1),
-                                     np.asarray(model.C2))
-        self.n = self.M.shape[0]
-        self.rng = np.random.default_rng(0)  # fixed: results are reproducible
+        import scipy.sparse as sp
         from scipy.linalg.lapack import get_lapack_funcs
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-        self._getrf, self._getrs = get_lapack_funcs(("getrf", "getrs"), dtype=complex)
-        self.Mc = self.M.astype(complex)
+        self.fo = _fo(model)
+        mats = [np.asarray(getattr(model, a), dtype=float) for a in ("M", "C0", "C1", "C2", "K")]
+        n = self.n = mats[0].shape[0]
+        pattern = np.zeros((n, n), bool)
+        for x in mats:
+            pattern |= x != 0
+        perm = reverse_cuthill_mckee(sp.csr_matrix(pattern | pattern.T), symmetric_mode=True)
+        i, j = np.nonzero(pattern[np.ix_(perm, perm)])
+        kl = int(max(0, (i - j).max(initial=0)))
+        ku = int(max(0, (j - i).max(initial=0)))
+        # Banded LU flops ~ n kl (kl + ku), dense ~ n^3 / 3 (f2py call overheads are alike).
+        self.banded = 6 * kl * (kl + ku + 1) < n * n
+        if not self.banded:
+            perm, kl, ku = np.arange(n), n - 1, n - 1
+        self.perm, self.kl, self.ku = perm, kl, ku
+        mp = [x[np.ix_(perm, perm)] for x in mats]
+        self.Mp, self.C0p, self.C1p, self.C2p, self.Kp = mp
+        fo = self.fo
+        dep = (fo.A1 != 0) | (fo.A2 != 0)
+        self._ix = np.ix_(np.flatnonzero(dep.any(axis=1)), np.flatnonzero(dep.any(axis=0)))
+        self._A0 = np.array(fo.A0, dtype=float)
+        self._A0s, self._A1s, self._A2s = fo.A0[self._ix], fo.A1[self._ix], fo.A2[self._ix]
+        # Storage of Q transposed, so that one row of the stacked product, reshaped, is the
+        # Fortran-ordered LAPACK input without a copy: band storage ab[kl + ku + i - j, j] =
+        # Q[i, j] for gbtrf (the first kl rows are its fill-in workspace), else Q itself.
+        if self.banded:
+            ld = 2 * kl + ku + 1
+            off = np.subtract.outer(np.arange(n), np.arange(n))  # i - j
+            ii, jj = np.nonzero((off <= kl) & (-off <= ku))
+
+            def store(x):
+                out = np.zeros((n, ld))
+                out[jj, kl + ku + ii - jj] = x[ii, jj]
+                return out.ravel()
+        else:
+            def store(x):
+                return np.ascontiguousarray(x.T).ravel()
+        self._M, self._C0, self._C1, self._C2, self._K = (store(x) for x in mp)
+        self._stack = np.zeros((3, self._M.size), complex)  # rows: M, C(V), K
+        self._stack[0], self._stack[2] = self._M, self._K
+        rng = np.random.default_rng(0)  # fixed: results are reproducible
+        self._b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+        if self.banded:
+            self._factor, self._solve = get_lapack_funcs(("gbtrf", "gbtrs"), dtype=complex)
+        else:
+            self._factor, self._solve = get_lapack_funcs(("getrf", "getrs"), dtype=complex)
+
+    def _null_vectors(self, ab: np.ndarray, vk: float) -> tuple[np.ndarray, np.ndarray]:
+        """Right and left null vectors of the (offset) ``Q`` in ``ab``, overwritten: two steps
+        of inverse iteration each (see :func:`_quadratic_derivative`)."""
+        kl, ku, b = self.kl, self.ku, self._b
+        # LAPACK directly: the scipy wrappers' checks cost more than a 100 x 100 LU.
+        if self.banded:
+            lu, piv, info = self._factor(ab, kl, ku, overwrite_ab=True)
+
+            def solve(x, trans):
+                return self._solve(lu, kl, ku, x, piv, trans=trans)[0]
+        else:
+            lu, piv, info = self._factor(ab, overwrite_a=True)
+
+            def solve(x, trans):
+                return self._solve(lu, piv, x, trans=trans)[0]
+        if info < 0:  # pragma: no cover
+            raise RuntimeError(f"LU of the quadratic matrix failed (info={info}) at {vk:.3f} km/h")
+        q = solve(b, 0)
+        q = solve(q / np.linalg.norm(q), 0)
+        p = solve(b, 2)
+        p = solve(p / np.linalg.norm(p), 2)
+        return q, p
+
+    def _state_matrix(self, V: float) -> np.ndarray:
+        """``A(V)``, updating only the block that depends on speed (the wheelset velocity
+        columns of the velocity rows), with the arithmetic of :meth:`FirstOrder.A`."""
+        a = self._A0.copy()
+        a[self._ix] = self._A0s + self._A1s / V + self._A2s * V
+        return a
+
+    def _q_stack(self, ls: np.ndarray, V: float) -> np.ndarray:
+        """Stored ``Q(l) = l^2 M + l C(V) + K`` (band or dense, transposed) for each ``l``."""
+        self._stack[1] = self._C0 + self._C1 / V + self._C2 * V
+        return np.stack([ls * ls, ls, np.ones(len(ls))], axis=1) @ self._stack
+
+    def _derivatives(self, lam: np.ndarray, qv: np.ndarray, pv: np.ndarray, V: float):
+        """``d lam/dV = -p^H (lam dC/dV) q / p^H (2 lam M + C) q`` (per m/s), row-wise."""
+        C = self.C0p + self.C1p / V + self.C2p * V
+        dC = -self.C1p / V**2 + self.C2p
+        pc = pv.conj()
+        num = lam * np.einsum("ij,ij->i", pc @ dC, qv)
+        den = 2 * lam * np.einsum("ij,ij->i", pc @ self.Mp, qv) + np.einsum(
+            "ij,ij->i", pc @ C, qv)
+        return -num / den
 
     def __call__(self, vk: float, thr: float) -> _Sample:
         V = vk * KMH
-        lam = sla.eigvals(self.fo.A(V), overwrite_a=True, check_finite=False)
+        lam = sla.eigvals(self._state_matrix(V), overwrite_a=True, check_finite=False)
         lam = lam[lam.imag >= -1e-9 * (1 + np.abs(lam))]  # one of each conjugate pair
         alpha = float(lam.real.max())
         watched = lam[np.argsort(-lam.real)]
         watched = watched[_watch_mask(watched.real, thr)]
-        C = self.C0 + self.C1 / V + self.C2 * V
-        dC = -self.C1 / V**2 + self.C2
-        d = np.empty(len(watched))
+        k, n = len(watched), self.n
+        qs = self._q_stack(_offset(watched), V)  # one product forms every Q
+        qv, pv = np.empty((k, n), complex), np.empty((k, n), complex)
+        for i in range(k):
+            qv[i], pv[i] = self._null_vectors(qs[i].reshape(n, -1).T, vk)
+        d = self._derivatives(watched, qv, pv, V).real * KMH if k else np.empty(0)
         vec = None
-        getrf, getrs = self._getrf, self._getrs
-        # Complex copies: a real matrix times a complex vector is upcast on every product.
-        Cc, dCc = C.astype(complex), dC.astype(complex)
-        for i, lm in enumerate(watched):
-            ls = _offset(lm)
-            Q = ls * ls * self.M + ls * C + self.K
-            # LAPACK directly: the scipy wrappers' checks cost more than a 100 x 100 LU.
-            lu, piv, info = getrf(Q, overwrite_a=True)
-            if info < 0:  # pragma: no cover
-                raise RuntimeError(f"zgetrf failed (info={info}) at {vk:.3f} km/h")
-            dl, q = _quadratic_derivative(
-                lm, lambda b, lu=lu, piv=piv: getrs(lu, piv, b)[0],
-                lambda b, lu=lu, piv=piv: getrs(lu, piv, b, trans=2)[0],
-                self.Mc, Cc, dCc, self.n, self.rng)
-            d[i] = dl.real * KMH
-            if i == 0:
-                vec = q
+        if k:
+            vec = np.empty(n, complex)
+            vec[self.perm] = qv[0]
         return _Sample(vk, alpha, watched, d, vec)
+
+    def _eigenvalue_near(self, mu: complex, vk: float) -> tuple[complex, complex] | None:
+        """The eigenvalue nearest ``mu`` at ``vk`` km/h and its speed derivative (per km/h):
+        two-sided Newton (Rayleigh functional) on ``Q``, each step from one LU."""
+        V, n = vk * KMH, self.n
+        for _ in range(_TRACK_ITER):
+            ls = _offset(mu)
+            q, p = self._null_vectors(self._q_stack(np.array([ls]), V)[0].reshape(n, -1).T, vk)
+            C = self.C0p + self.C1p / V + self.C2p * V
+            Qq = ls * ls * (self.Mp @ q) + ls * (C @ q) + self.Kp @ q
+            step = (p.conj() @ Qq) / (p.conj() @ (2 * ls * (self.Mp @ q) + C @ q))
+            new = ls - step
+            if not np.isfinite(new):
+                return None
+            if abs(new - mu) <= 1e-11 * (1 + abs(mu)):
+                dl = self._derivatives(np.array([new]), q[None], p[None], V)[0]
+                return complex(new), complex(dl) * KMH
+            mu = new
+        return None
+
+    def crossing(self, s: _Sample, thr: float, v_hi: float, tol: float) -> float | None:
+        """A speed just past the threshold crossing of the watched eigenvalue of ``s`` whose
+        tangent reaches the threshold first, if that lies in ``(s.v, v_hi]``, else None.
+
+        Only a placement for the next scan sample (a full solve decides there): the branch
+        is followed alone, by Newton in speed on its real part with eigenvalues from
+        :meth:`_eigenvalue_near` (a few ``n x n`` LUs instead of the full solves of the
+        refinement), so the sample lands within ``tol / 20`` past the crossing.
+        """
+        rising = s.d > 0
+        if s.alpha > thr or not rising.any():
+            return None
+        t = np.where(rising, (thr - s.re) / np.where(rising, s.d, 1.0), np.inf)
+        i = int(np.argmin(t))
+        if t[i] > 2 * (v_hi - s.v):
+            return None  # the tangent misses the step by far: no crossing expected in it
+        v, mu = s.v, complex(s.lam[i])
+        for _ in range(_TRACK_ITER):
+            found = self._eigenvalue_near(mu, v)
+            if found is None or found[1].real <= 0:
+                return None
+            mu, dmu = found
+            h = (thr - mu.real) / dmu.real
+            if v + h <= s.v or v + h > 2 * v_hi - s.v:
+                return None
+            if abs(h) < tol / 100:
+                x = v + h + tol / 20
+                return x if s.v < x <= v_hi else None
+            v, mu = v + h, mu + dmu * h  # tangent predictor for the next speed
+        return None
 
     def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
         # The Newton iterate lies within tol/10 of the root: its rightmost eigenpair (from the
@@ -495,22 +661,33 @@ class _SparseSpectrum:
     the ``n x n`` block-tridiagonal matrix ``Q(sigma) = sigma^2 M + sigma C + K`` (cost ~n per
     solve). Shifts sit just right of the imaginary axis, spaced over the frequency window; the
     eigenvalues found there are the "watched" set.
+
+    Each shift works in its own similarity scaling ``D^-1 Q D``, ``D = diag(exp(beta x))``
+    (:mod:`articss.skin`): the scaling rate ``beta`` of a shift starts from its neighbour's and
+    is corrected by the skin rate of the rightmost eigenvector found there until that
+    eigenvector's amplitude varies by less than ``exp(_SKIN_SPREAD)`` along the train. Short
+    consists never leave ``beta = 0``; without the scaling the hunting eigenvalues of a
+    100-car consist are wrong by more than their distance to the axis.
     """
 
     name = "sparse"
 
     def __init__(self, model, window_hz=None, k: int = 12):
-        import scipy.sparse as sp
+        from .skin import dof_positions
 
-        mats = _sparse_matrices(model)
-        self.M, self.K, self.C0, self.C1, self.C2 = (
-            sp.csc_matrix(mats[t], dtype=complex) for t in ("M", "K0", "C0", "C1", "C2"))
-        self.n = self.M.shape[0]
+        self.mats = _sparse_matrices(model)
+        # A model without a consist (a user's own matrices) has no positions: never scaled.
+        self.x = (dof_positions(model) if getattr(model, "consist", None) is not None
+                  else np.zeros(len(model.dof_labels)))
+        self.length = float(np.ptp(self.x))
+        self.n = self.mats["M"].shape[0]
         self.k = min(k, 2 * self.n - 2)
         self.window_hz = window_hz
         self.rng = np.random.default_rng(0)
         self.labels = tuple(model.dof_labels)
         self.truck_kin = None if window_hz is not None else _truck_kinematic_factor(model)
+        self.beta: dict[float, float] = {}  # scaling rate (1/m) per shift frequency (rad/s)
+        self._scaled_cache: dict[float, tuple] = {}
 
     def window(self, V: float) -> tuple[float, float]:
         """Frequency window (rad/s) searched at speed ``V`` (m/s)."""
@@ -521,76 +698,144 @@ class _SparseSpectrum:
         # frequency (baseline: 9.8 rad/s at 320 km/h against 13.3); 1.25x leaves margin.
         return 0.0, 1.25 * self.truck_kin * V
 
-    def _shift_solve(self, sigma: complex, C):
+    def _scaled(self, beta: float) -> tuple:
+        """Complex CSC ``M, K, C0, C1, C2`` in the scaling ``beta`` (cached)."""
+        if beta not in self._scaled_cache:
+            import scipy.sparse as sp
+
+            from .skin import scale_matrices
+
+            m = scale_matrices(self.mats, self.x, beta)
+            self._scaled_cache[beta] = tuple(sp.csc_matrix(m[t], dtype=complex)
+                                             for t in ("M", "K0", "C0", "C1", "C2"))
+        return self._scaled_cache[beta]
+
+    def _shift_solve(self, sigma: complex, M, C, K):
         import scipy.sparse.linalg as spla
 
-        lu = spla.splu((sigma * sigma * self.M + sigma * C + self.K).tocsc(),
-                       permc_spec="COLAMD")
-        Cs = (C + sigma * self.M).tocsr()
-        M = self.M.tocsr()
+        lu = spla.splu((sigma * sigma * M + sigma * C + K).tocsc(), permc_spec="COLAMD")
+        Cs = (C + sigma * M).tocsr()
+        Mr = M.tocsr()
         n = self.n
 
         def mv(z):
             x, y = z[:n], z[n:]
-            a = lu.solve(-(M @ y) - Cs @ x)
+            a = lu.solve(-(Mr @ y) - Cs @ x)
             return np.concatenate([a, x + sigma * a])
 
         return spla.LinearOperator((2 * n, 2 * n), matvec=mv, dtype=complex)
+
+    def _initial_beta(self, w: float) -> float:
+        if w in self.beta:
+            return self.beta[w]
+        if not self.beta:
+            return 0.0
+        return self.beta[min(self.beta, key=lambda u: abs(u - w))]
+
+    def _skin_correction(self, lam: complex, M, C, K) -> float:
+        """Scaling-rate correction (1/m) that balances the right and left null vectors of
+        ``Q(lam)`` along the train: half the difference of their skin rates. A skin mode
+        (right vector at one end, left at the other: ill-conditioned) gives its rate; an
+        edge mode (both at the same end: well-conditioned) gives ~0 and is left alone."""
+        import scipy.sparse.linalg as spla
+
+        from .skin import skin_rate
+
+        ls = _offset(lam)
+        lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
+        b = self.rng.standard_normal(self.n) + 1j * self.rng.standard_normal(self.n)
+        q, p = lu.solve(b), lu.solve(b, trans="H")
+        q, p = lu.solve(q / np.linalg.norm(q)), lu.solve(p / np.linalg.norm(p), trans="H")
+        return 0.5 * (skin_rate(q, self.x) - skin_rate(p, self.x))
+
+    def _arnoldi(self, sigma: complex, M, C, K, vk: float) -> np.ndarray:
+        """The ``k`` eigenvalues nearest ``sigma`` (shift-invert ARPACK)."""
+        import scipy.sparse.linalg as spla
+
+        op = self._shift_solve(sigma, M, C, K)
+        # ncv 60 instead of ARPACK's 2k + 1: the n nearly equal truck modes of a long consist
+        # at low speed otherwise take ~30x longer (200 cars: 35 s -> 1.3 s).
+        ncv = min(max(_NCV, 2 * self.k + 1), 2 * self.n)
+        try:
+            nu = spla.eigs(op, k=self.k, ncv=ncv, which="LM", tol=1e-9,
+                           v0=np.ones(2 * self.n, complex), return_eigenvectors=False)
+        except spla.ArpackNoConvergence as exc:
+            raise RuntimeError(
+                f"sparse critical-speed search: ARPACK did not converge at {vk:.1f} km/h, "
+                f"shift {sigma:.2f}; use method='dense'") from exc
+        return sigma + 1.0 / nu
+
+    def _eigs_at(self, w: float, V: float, vk: float) -> tuple[np.ndarray, float]:
+        """Eigenvalues nearest the shift ``0.5 + i w`` and the scaling rate they were found in."""
+        sigma = 0.5 + 1j * w
+        beta = self._initial_beta(w)
+        scaled = self.length * _SKIN_MIN_RATE > _SKIN_SPREAD  # else: too short to matter
+        for _ in range(_SKIN_ITER):
+            M, K, C0, C1, C2 = self._scaled(beta)
+            C = C0 + C1 / V + C2 * V
+            lam = self._arnoldi(sigma, M, C, K, vk)
+            if not scaled:
+                break
+            step = self._skin_correction(complex(lam[np.argmax(lam.real)]), M, C, K)
+            if abs(step) * self.length <= _SKIN_SPREAD:
+                break
+            beta = float(beta + step)
+        self.beta[w] = beta
+        return lam, beta
 
     def __call__(self, vk: float, thr: float) -> _Sample:
         import scipy.sparse.linalg as spla
 
         V = vk * KMH
-        C = self.C0 + self.C1 / V + self.C2 * V
-        dC = -self.C1 / V**2 + self.C2
         lo, hi = self.window(V)
         # Shifts 0.5/s right of the axis, spaced so neighbouring search disks overlap.
         spacing = 1.5
         omegas = np.arange(lo + spacing / 2, hi + spacing / 2, spacing)
-        found = []
+        lams, betas = [], []
         for w in omegas:
-            sigma = 0.5 + 1j * w
-            op = self._shift_solve(sigma, C)
-            try:
-                nu = spla.eigs(op, k=self.k, which="LM", tol=1e-9, return_eigenvectors=False,
-                               v0=np.ones(2 * self.n, complex))
-            except spla.ArpackNoConvergence as exc:
-                raise RuntimeError(
-                    f"sparse critical-speed search: ARPACK did not converge at {vk:.1f} km/h, "
-                    f"shift {sigma:.2f}; use method='dense'") from exc
-            found.append(sigma + 1.0 / nu)
-        lam = np.concatenate(found)
-        lam = lam[lam.imag >= -1e-9 * (1 + np.abs(lam))]
-        lam = _dedupe(lam)  # neighbouring shifts find the same eigenvalues
+            lam, beta = self._eigs_at(float(w), V, vk)
+            lams.append(lam)
+            betas.append(np.full(len(lam), beta))
+        lam, beta = np.concatenate(lams), np.concatenate(betas)
+        keep = lam.imag >= -1e-9 * (1 + np.abs(lam))
+        lam, beta = _dedupe(lam[keep], beta[keep])  # neighbouring shifts find the same ones
         if len(lam) == 0:
             raise RuntimeError(f"sparse search found no eigenvalue at {vk:.1f} km/h")
-        lam = lam[np.argsort(-lam.real)]
+        order = np.argsort(-lam.real)
+        lam, beta = lam[order], beta[order]
         # Derivatives cost one sparse LU each: watch the few nearest the threshold only.
-        watched = lam[_watch_mask(lam.real, thr)][:3 * _MIN_WATCHED]
+        mask = _watch_mask(lam.real, thr)
+        watched, wbeta = lam[mask][:3 * _MIN_WATCHED], beta[mask][:3 * _MIN_WATCHED]
         d = np.empty(len(watched))
         vec = None
-        for i, lm in enumerate(watched):
+        for i, (lm, b) in enumerate(zip(watched, wbeta, strict=True)):
+            M, K, C0, C1, C2 = self._scaled(float(b))
+            C = C0 + C1 / V + C2 * V
+            dC = -C1 / V**2 + C2
             ls = _offset(lm)
-            lu = spla.splu((ls * ls * self.M + ls * C + self.K).tocsc(), permc_spec="COLAMD")
+            lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
             dl, q = _quadratic_derivative(lm, lu.solve, lambda b, lu=lu: lu.solve(b, trans="H"),
-                                          self.M, C, dC, self.n, self.rng)
+                                          M, C, dC, self.n, self.rng)
             d[i] = dl.real * KMH
             if i == 0:
-                vec = q
+                from .skin import unscale_vector
+
+                vec = unscale_vector(q, self.x, float(b))
         return _Sample(vk, float(lam.real.max()), watched, d, vec)
 
     def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
         return _make_mode(complex(sample.lam[0]), sample.vec, self.labels)
 
 
-def _dedupe(lam: np.ndarray, rtol: float = 1e-7) -> np.ndarray:
-    """Eigenvalues with near-duplicates (found from two shifts) removed."""
-    lam = lam[np.argsort(lam.imag)]
-    keep: list[complex] = []
-    for x in lam:
-        if not any(abs(x - y) <= rtol * (1 + abs(x)) for y in keep[-8:]):
-            keep.append(x)
-    return np.array(keep)
+def _dedupe(lam: np.ndarray, tag: np.ndarray, rtol: float = 1e-7):
+    """Eigenvalues with near-duplicates (found from two shifts) removed, with their tags."""
+    order = np.argsort(lam.imag)
+    lam, tag = lam[order], tag[order]
+    keep: list[int] = []
+    for i, x in enumerate(lam):
+        if not any(abs(x - lam[j]) <= rtol * (1 + abs(x)) for j in keep[-8:]):
+            keep.append(i)
+    return lam[keep], tag[keep]
 
 
 def _sparse_matrices(model) -> dict:
@@ -670,11 +915,16 @@ def _suspicious(a: _Sample, b: _Sample, thr: float, tol: float) -> bool:
 def _newton_root(lo: _Sample, hi: _Sample, f: Callable[[float], _Sample], thr: float,
                  tol: float) -> tuple[float, _Sample]:
     """Root of ``alpha(V) = thr`` in a bracket: Newton on the rightmost eigenvalue with its
-    exact derivative, falling back to bisection when a step leaves the bracket."""
+    exact derivative, from the other end of the bracket when a step from the latest iterate
+    leaves it, and bisection when both do."""
+
+    def newton(s: _Sample) -> float:
+        d = s.d_alpha
+        return s.v - (s.alpha - thr) / d if d != 0 else np.nan
+
     best = lo if abs(lo.alpha - thr) < abs(hi.alpha - thr) else hi
     for _ in range(60):
-        d = best.d_alpha
-        x = best.v - (best.alpha - thr) / d if d != 0 else np.nan
+        x = newton(best)
         if np.isfinite(x) and abs(x - best.v) < tol / 10 and lo.v <= x <= hi.v:
             return float(x), best
         if hi.v - lo.v <= tol:
@@ -684,7 +934,14 @@ def _newton_root(lo: _Sample, hi: _Sample, f: Callable[[float], _Sample], thr: f
             # instead would halve the distance to that end over and over).
             x = min(max(x, lo.v + tol / 4), hi.v - tol / 4)
         else:
-            x = 0.5 * (lo.v + hi.v)
+            # The rightmost eigenvalue at a stable end is often not the crossing one (a flat
+            # mode at ~-0.09 1/s on most of the goal-4 map): the tangent of the crossing one
+            # at the unstable end is a far better guess than the midpoint (up to 3 solves
+            # fewer). Strictly inside only, so that a repeated guess falls back to bisection.
+            other = hi if best is lo else lo
+            x = newton(other)
+            if not (np.isfinite(x) and lo.v + tol / 4 < x < hi.v - tol / 4):
+                x = 0.5 * (lo.v + hi.v)
         s = f(x)
         if (s.alpha > thr) == (hi.alpha > thr):
             hi = s
@@ -725,6 +982,7 @@ def critical_speed(
     method: str = "auto",
     window_hz: tuple[float, float] | None = None,
     first_crossing_only: bool = False,
+    limit_blas: bool = True,
 ) -> CriticalSpeedResult:
     """Lowest speed at which the lateral model becomes unstable (hunting).
 
@@ -759,6 +1017,11 @@ def critical_speed(
         speed, frequency and mode are identical to a full search (the same samples up to the
         first crossing, the same refinement); ``unstable_ranges_kmh`` then holds the first
         interval only, with upper end ``None`` (not searched). Used by parameter maps.
+    limit_blas : bool
+        ``"dense"``/``"sparse"``: limit BLAS to one thread during the search (default; on the
+        2-core benchmark machine ~200-state solves run faster single-threaded). False leaves
+        the caller's setting, for callers that limit it once around many searches (entering
+        the limit costs ~1.3 ms, as much as a dozen derivative LUs; :mod:`articss.studies`).
 
     Returns
     -------
@@ -781,6 +1044,8 @@ def critical_speed(
     if vmax_kmh <= vmin_kmh:
         raise ValueError(f"vmax_kmh ({vmax_kmh}) must exceed vmin_kmh ({vmin_kmh})")
     resolved = _resolve_method(method, model)
+    if resolved != "sparse":
+        _warn_skin(model, f"method={resolved!r}")
     if window_hz is not None and resolved != "sparse":
         raise ValueError(f"window_hz applies to method='sparse' only (resolved {resolved!r})")
     if first_crossing_only and resolved == "scan":
@@ -790,8 +1055,10 @@ def critical_speed(
                                     10.0 if step_kmh is None else step_kmh, progress)
     step_max = _STEP_MAX if step_kmh is None else float(step_kmh)
     engine = _DenseSpectrum(model) if resolved == "dense" else _SparseSpectrum(model, window_hz)
-    # One BLAS-limit context per search (entering it costs ~2 ms, a fifth of a dense solve).
-    with _blas_limits():
+    # One BLAS-limit context per search (entering it costs ~1.3 ms, a seventh of a solve).
+    import contextlib
+
+    with _blas_limits() if limit_blas else contextlib.nullcontext():
         return _adaptive_search(model, engine, vmin_kmh, vmax_kmh, tol_kmh, step_max, progress,
                                 first_crossing_only)
 
@@ -817,6 +1084,11 @@ def _adaptive_search(model, engine, vmin_kmh, vmax_kmh, tol_kmh, step_max, progr
         if first_only and s.alpha > thr:
             break
         vn = min(vmax_kmh, s.v + _next_step(s, thr, step_max, tol_kmh))
+        if s.alpha <= thr and hasattr(engine, "crossing"):
+            # A step shortened to land just past the predicted crossing: shorter than the
+            # rule's step, so no weaker a guard, and the full solve there decides; Newton
+            # then stops at once instead of taking 1-3 full solves.
+            vn = engine.crossing(s, thr, vn, tol_kmh) or vn
         if vmax_kmh - vn < tol_kmh:
             vn = vmax_kmh
         samples.append(f(vn))

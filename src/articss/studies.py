@@ -118,44 +118,69 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
         ``critical_speed_kmh`` (None when stable), ``frequency_hz``, ``damping_ratio``,
         ``largest_element``.
     """
+    return _point(overrides, n_cars=n_cars, model=model, params=params, blocks=blocks,
+                  vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options, method=method)
+
+
+def _point(overrides: Mapping, n_cars, model, params, blocks, vmin_kmh, vmax_kmh, options,
+           method, limit_blas: bool = True) -> dict:
+    """:func:`critical_point`; ``limit_blas=False`` inside a BLAS limit held by the caller."""
     from .consist import articulated, mixed
     from .lateral import lateral_model
     from .stability import critical_speed
 
     p = (params or load_parameters()).replace(**dict(overrides))
     consist = mixed(blocks, p) if blocks is not None else articulated(n_cars, model, p)
-    # BLAS threads are limited inside critical_speed: workers parallelise across points.
     # A study reports the first crossing only: stop the scan there (the critical speed,
     # frequency and mode are identical to the full search's; "scan" has no such option).
     res = critical_speed(lateral_model(consist, **dict(options or {})), vmin_kmh=vmin_kmh,
                          vmax_kmh=vmax_kmh, method=method,
-                         first_crossing_only=method != "scan")
+                         first_crossing_only=method != "scan", limit_blas=limit_blas)
     return {"critical_speed_kmh": res.speed_kmh, "frequency_hz": res.frequency_hz,
             "damping_ratio": res.damping_ratio, "largest_element": res.largest_element}
+
+
+def _points(points: list[dict], kw: dict) -> list[dict]:
+    """One task of a study: several points under one BLAS limit (one thread: workers
+    parallelise across points; entering the limit costs ~1.3 ms, ~1.5% of a 10-car point)."""
+    from .stability import _blas_limits
+
+    with _blas_limits():
+        return [_point(pt, limit_blas=False, **kw) for pt in points]
 
 
 def _default_jobs(n_points: int) -> int:
     return max(1, min(n_points, os.cpu_count() or 1))
 
 
+#: Points per parallel task (at most; fewer for small studies, so every worker gets several
+#: tasks). A 10-car point takes ~0.1 s: tasks of ~1 s keep the last task's wait short.
+_CHUNK = 8
+
+
 def _run(points: list[dict], n_jobs, progress, backend, **kw) -> list[dict]:
     if n_jobs is None:
         n_jobs = _default_jobs(len(points))
     if n_jobs == 1 or len(points) == 1:
+        from .stability import _blas_limits
+
         out = []
-        for i, pt in enumerate(points):
-            out.append(critical_point(pt, **kw))
-            if progress:
-                progress((i + 1) / len(points))
+        with _blas_limits():
+            for i, pt in enumerate(points):
+                out.append(_point(pt, limit_blas=False, **kw))
+                if progress:
+                    progress((i + 1) / len(points))
         return out
     import joblib
 
+    size = max(1, min(_CHUNK, len(points) // (4 * n_jobs)))
+    chunks = [points[i:i + size] for i in range(0, len(points), size)]
     parallel = joblib.Parallel(n_jobs=n_jobs, backend=backend, return_as="generator")
-    out = []
-    for i, res in enumerate(parallel(joblib.delayed(critical_point)(pt, **kw) for pt in points)):
-        out.append(res)
+    out: list[dict] = []
+    for res in parallel(joblib.delayed(_points)(chunk, kw) for chunk in chunks):
+        out.extend(res)
         if progress:
-            progress((i + 1) / len(points))
+            progress(len(out) / len(points))
     return out
 
 
