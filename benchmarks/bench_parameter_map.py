@@ -6,6 +6,10 @@ the map size (running it in full would take ~10x longer). articss: ``studies.gri
 default method, joblib processes on every core (BLAS limited to one thread per worker).
 Agreement: the sampled points against the scan (0.05 km/h) and against the scan with its root
 refined to 1e-4 km/h (0.01 km/h, the search tolerance); exit 1 otherwise.
+The map is then repeated with ``step_kmh=240`` (explicit option: 4x the default largest scan
+step, watch window grown in proportion; the hidden-crossing guard then assumes concave or
+convex branches over up to 240 km/h instead of 60) and compared with the default map point by
+point (0.01 km/h, same stable points).
 The dask part runs the identical call inside ``joblib.parallel_backend("dask")`` on a local
 ``distributed`` cluster; without dask installed it says so and is skipped.
 """
@@ -23,6 +27,8 @@ from articss.consist import articulated
 from articss.lateral import lateral_model
 from articss.parameters import load_parameters
 from articss.stability import critical_speed
+
+LONG_STEP = 240.0  # km/h
 
 
 def axes(size: int) -> dict:
@@ -79,6 +85,16 @@ def main() -> int:
               f"{sample} points) {t_base:.0f} s, articss grid {t_map:.1f} s "
               f"({t_map / n_pts * 1e3:.1f} ms per point), ratio {t_base / t_map:.1f}x; "
               f"target < 60 s: {'met' if t_map < 60 else 'not met'}; {agree}")
+    t_long, long_table = run(size, step_kmh=LONG_STEP)
+    g0, g1 = table.grid(), long_table.grid()
+    same_nan = bool(np.array_equal(np.isnan(g0), np.isnan(g1)))
+    dmax = float(np.nanmax(np.abs(g1 - g0))) if np.isfinite(g0).any() else 0.0
+    good = same_nan and dmax <= 0.01
+    ok &= good
+    print(f"map {size}x{size} with step_kmh={LONG_STEP:.0f}: {t_long:.1f} s "
+          f"({t_long / n_pts * 1e3:.1f} ms per point), max |diff| to the default map "
+          f"{dmax:.2e} km/h, same stable points: {same_nan} {'OK' if good else 'FAIL'}"
+          + ("" if args.quick else f"; target < 60 s: {'met' if t_long < 60 else 'not met'}"))
     try:
         import joblib
         from dask.distributed import Client, LocalCluster

@@ -192,3 +192,38 @@ def test_first_crossing_only_sparse():
     first = critical_speed(m, method="sparse", first_crossing_only=True)
     assert first.method == "sparse"
     assert (first.speed_kmh, first.frequency_hz) == (full.speed_kmh, full.frequency_hz)
+
+
+@pytest.mark.parametrize("over", [{}, {"conicity": 0.015}, {"conicity": 0.055},
+                                  {"c_jtf": 0.0, "c_jtm": 0.0}],
+                         ids=["baseline", "low-conicity", "high-conicity", "no-yaw-dampers"])
+def test_long_step_gives_the_same_answer(over):
+    m = _model(5, **over)
+    long = critical_speed(m, method="dense", step_kmh=240)
+    _same(long, critical_speed(m, method="dense"))
+    assert long.evaluations < critical_speed(m, method="dense").evaluations
+
+
+def test_long_step_grows_the_watch_window(monkeypatch):
+    """The watch assumption's slope bound (1.5 1/s per 60 km/h) is kept for longer steps."""
+    from articss import stability
+
+    seen = []
+    orig = stability._DenseSpectrum.__call__
+
+    def spy(self, vk, thr):
+        seen.append(self.watch)
+        return orig(self, vk, thr)
+
+    monkeypatch.setattr(stability._DenseSpectrum, "__call__", spy)
+    m = _model(2)
+    critical_speed(m, method="dense", step_kmh=240, first_crossing_only=True)
+    n_long = len(seen)
+    critical_speed(m, method="dense", step_kmh=30, first_crossing_only=True)
+    assert set(seen[:n_long]) == {6.0} and set(seen[n_long:]) == {1.5}
+
+
+def test_long_step_still_finds_the_narrow_window():
+    r = critical_speed(_Window(101.0, 105.0), method="dense", step_kmh=240)
+    ((lo, hi),) = r.unstable_ranges_kmh
+    assert lo == pytest.approx(101.0, abs=0.02) and hi == pytest.approx(105.0, abs=0.02)

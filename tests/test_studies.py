@@ -139,5 +139,18 @@ def test_limit_blas_off_is_identical():
 
     m = articss.lateral_model(articss.articulated(2))
     a, b = critical_speed(m), critical_speed(m, limit_blas=False)
-    assert (a.speed_kmh, a.frequency_hz, a.evaluations) == (b.speed_kmh, b.frequency_hz,
-                                                            b.evaluations)
+    # Same search; multi-threaded BLAS may round differently (not bit-identical).
+    assert a.evaluations == b.evaluations
+    assert a.speed_kmh == pytest.approx(b.speed_kmh, abs=1e-6)
+    assert a.frequency_hz == pytest.approx(b.frequency_hz, rel=1e-9)
+
+
+def test_step_kmh_is_passed_through():
+    """A map with the explicit longer step gives the default map (benchmarked at 50 x 50)."""
+    axes = {"conicity": [0.02, 0.05], "c_jtm": [0.5 * 2.45e5, 1.5 * 2.45e5]}
+    base = studies.grid(axes, linked={"c_jtf": "c_jtm"}, n_jobs=1)
+    long = studies.grid(axes, linked={"c_jtf": "c_jtm"}, n_jobs=1, step_kmh=240.0)
+    np.testing.assert_allclose(long.grid(), base.grid(), atol=0.01)
+    one = studies.sweep("conicity", [0.03], step_kmh=240.0, n_jobs=1)
+    assert one.records()[0]["critical_speed_kmh"] == pytest.approx(
+        studies.critical_point({"conicity": 0.03})["critical_speed_kmh"], abs=0.01)

@@ -431,15 +431,15 @@ class _Sample:
         return float(self.d[int(np.argmax(self.re))])
 
 
-def _watch_mask(re: np.ndarray, thr: float) -> np.ndarray:
+def _watch_mask(re: np.ndarray, thr: float, watch: float = _WATCH) -> np.ndarray:
     """Which eigenvalues (sorted by decreasing real part) need exact derivatives.
 
-    While stable: all within ``_WATCH`` of the threshold (at least ``_MIN_WATCHED``). While
-    unstable: only the unstable ones, since only they can end the instability.
+    While stable: all within ``watch`` (1/s) of the threshold (at least ``_MIN_WATCHED``).
+    While unstable: only the unstable ones, since only they can end the instability.
     """
     if re[0] > thr:
         return re > thr
-    return (re > thr - _WATCH) | (np.arange(len(re)) < _MIN_WATCHED)
+    return (re > thr - watch) | (np.arange(len(re)) < _MIN_WATCHED)
 
 
 def _offset(lam: complex) -> complex:
@@ -480,6 +480,7 @@ class _DenseSpectrum:
     """
 
     name = "dense"
+    watch = _WATCH  # 1/s; critical_speed sets it from the step
 
     def __init__(self, model):
         import scipy.sparse as sp
@@ -584,7 +585,7 @@ class _DenseSpectrum:
         lam = lam[lam.imag >= -1e-9 * (1 + np.abs(lam))]  # one of each conjugate pair
         alpha = float(lam.real.max())
         watched = lam[np.argsort(-lam.real)]
-        watched = watched[_watch_mask(watched.real, thr)]
+        watched = watched[_watch_mask(watched.real, thr, self.watch)]
         k, n = len(watched), self.n
         qs = self._q_stack(_offset(watched), V)  # one product forms every Q
         qv, pv = np.empty((k, n), complex), np.empty((k, n), complex)
@@ -671,6 +672,7 @@ class _SparseSpectrum:
     """
 
     name = "sparse"
+    watch = _WATCH
 
     def __init__(self, model, window_hz=None, k: int = 12):
         from .skin import dof_positions
@@ -804,7 +806,7 @@ class _SparseSpectrum:
         order = np.argsort(-lam.real)
         lam, beta = lam[order], beta[order]
         # Derivatives cost one sparse LU each: watch the few nearest the threshold only.
-        mask = _watch_mask(lam.real, thr)
+        mask = _watch_mask(lam.real, thr, self.watch)
         watched, wbeta = lam[mask][:3 * _MIN_WATCHED], beta[mask][:3 * _MIN_WATCHED]
         d = np.empty(len(watched))
         vec = None
@@ -996,7 +998,10 @@ def critical_speed(
     step_kmh : float, optional
         ``"scan"``: the fixed grid step (default 10 km/h). ``"dense"``/``"sparse"``: the largest
         step of the adaptive scan (default 60 km/h); steps shrink so that no watched
-        eigenvalue's tangent crosses the axis within a step.
+        eigenvalue's tangent crosses the axis within a step. Above 60 km/h the watch window
+        (1.5 1/s) grows in proportion, so the slope bound of the watch assumption stays
+        0.025 1/s per km/h; what longer steps weaken is the hidden-crossing guard, which
+        assumes each branch concave or convex over a step (``docs/performance.md``).
     progress : callable, optional
         Called with the fraction of the range scanned (0..1).
     method : {"auto", "dense", "sparse", "scan"}
@@ -1055,6 +1060,9 @@ def critical_speed(
                                     10.0 if step_kmh is None else step_kmh, progress)
     step_max = _STEP_MAX if step_kmh is None else float(step_kmh)
     engine = _DenseSpectrum(model) if resolved == "dense" else _SparseSpectrum(model, window_hz)
+    # A longer step keeps the watch assumption's slope bound (_WATCH per _STEP_MAX): the
+    # watch window grows with it; a shorter one keeps the window (a stricter bound).
+    engine.watch = _WATCH * max(1.0, step_max / _STEP_MAX)
     # One BLAS-limit context per search (entering it costs ~1.3 ms, a seventh of a solve).
     import contextlib
 

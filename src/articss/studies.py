@@ -92,7 +92,7 @@ class StudyTable:
 def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
                    params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
                    vmax_kmh: float = 600.0, options: Mapping | None = None,
-                   method: str = "auto") -> dict:
+                   method: str = "auto", step_kmh: float | None = None) -> dict:
     """Critical speed for one parameter point (a pure function, safe to run anywhere).
 
     Parameters
@@ -111,6 +111,10 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
         :class:`articss.LateralOptions` fields.
     method : str
         Critical-speed method, as :func:`articss.critical_speed` (default ``"auto"``).
+    step_kmh : float, optional
+        Largest scan step, as :func:`articss.critical_speed` (default 60 km/h for the dense
+        and sparse methods); longer steps are faster and rely longer on the guard's
+        concave/convex-branch assumption.
 
     Returns
     -------
@@ -119,11 +123,12 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
         ``largest_element``.
     """
     return _point(overrides, n_cars=n_cars, model=model, params=params, blocks=blocks,
-                  vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options, method=method)
+                  vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options, method=method,
+                  step_kmh=step_kmh)
 
 
 def _point(overrides: Mapping, n_cars, model, params, blocks, vmin_kmh, vmax_kmh, options,
-           method, limit_blas: bool = True) -> dict:
+           method, step_kmh=None, limit_blas: bool = True) -> dict:
     """:func:`critical_point`; ``limit_blas=False`` inside a BLAS limit held by the caller."""
     from .consist import articulated, mixed
     from .lateral import lateral_model
@@ -134,7 +139,7 @@ def _point(overrides: Mapping, n_cars, model, params, blocks, vmin_kmh, vmax_kmh
     # A study reports the first crossing only: stop the scan there (the critical speed,
     # frequency and mode are identical to the full search's; "scan" has no such option).
     res = critical_speed(lateral_model(consist, **dict(options or {})), vmin_kmh=vmin_kmh,
-                         vmax_kmh=vmax_kmh, method=method,
+                         vmax_kmh=vmax_kmh, method=method, step_kmh=step_kmh,
                          first_crossing_only=method != "scan", limit_blas=limit_blas)
     return {"critical_speed_kmh": res.speed_kmh, "frequency_hz": res.frequency_hz,
             "damping_ratio": res.damping_ratio, "largest_element": res.largest_element}
@@ -198,7 +203,8 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
           params: Parameters | None = None, blocks=None, vmin_kmh: float = 20.0,
           vmax_kmh: float = 600.0, n_jobs: int | None = None, backend: str | None = None,
           progress: Callable[[float], None] | None = None, options: Mapping | None = None,
-          linked: Sequence[str] = (), method: str = "auto") -> StudyTable:
+          linked: Sequence[str] = (), method: str = "auto",
+          step_kmh: float | None = None) -> StudyTable:
     """Critical speed as a function of one parameter.
 
     Parameters
@@ -222,6 +228,8 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
         to vary both yaw dampers together).
     method : str
         Critical-speed method, as :func:`articss.critical_speed`.
+    step_kmh : float, optional
+        Largest scan step, see :func:`critical_point`.
 
     Returns
     -------
@@ -235,7 +243,7 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
     points = [{key: v, **{k: v for k in linked}} for v in values]
     res = _run(points, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
                blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
-               method=method)
+               method=method, step_kmh=step_kmh)
     return _table([key, *linked], points, res)
 
 
@@ -244,7 +252,7 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
          vmax_kmh: float = 600.0, n_jobs: int | None = None, backend: str | None = None,
          progress: Callable[[float], None] | None = None,
          options: Mapping | None = None, linked: Mapping[str, str] | None = None,
-         method: str = "auto") -> StudyTable:
+         method: str = "auto", step_kmh: float | None = None) -> StudyTable:
     """Critical speed over the Cartesian product of several parameter axes.
 
     Parameters
@@ -258,6 +266,8 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
         (e.g. ``{"c_jtf": "c_jtm"}`` to vary both yaw dampers together).
     method : str
         Critical-speed method, as :func:`articss.critical_speed`.
+    step_kmh : float, optional
+        Largest scan step, see :func:`critical_point`.
 
     Returns
     -------
@@ -282,5 +292,5 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
     calls = [{**pt, **{lk: pt[ak] for lk, ak in linked.items()}} for pt in points]
     res = _run(calls, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
                blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
-               method=method)
+               method=method, step_kmh=step_kmh)
     return _table(keys, points, res)
