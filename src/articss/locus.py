@@ -303,8 +303,9 @@ def _state_matrix_fn(model):
     from .lateral import LateralModel
 
     if isinstance(model, LateralModel):
-        from .stability import first_order
+        from .stability import _warn_skin, first_order
 
+        _warn_skin(model, "speed_locus")
         return first_order(model).A, None
     from .vertical import VerticalModel
 
