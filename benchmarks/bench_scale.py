@@ -4,7 +4,8 @@ For each consist size: assembly time, the sparse shift-invert search (``method="
 full range and ``first_crossing_only``) and, up to 50 cars, the dense search
 (``method="dense"``) as the reference answer. From 100 cars, where no dense answer can be
 trusted (the skin effect, ``articss.skin``), the sparse search is repeated with a stricter
-similarity scaling (``_SKIN_SPREAD`` 7 -> 3, so different scaling rates): the two must agree.
+similarity scaling (condition target ``_KAPPA_OK`` 1e3 -> 10, so different scaling rates):
+the two must agree.
 Each size runs in a subprocess so that its peak resident memory (``ru_maxrss``) is its own.
 """
 
@@ -38,7 +39,7 @@ def run_one(n: int, dense: bool) -> dict:
     if not dense:
         from articss import stability
 
-        stability._SKIN_SPREAD = 3.0
+        stability._KAPPA_OK = 10.0
         r3 = articss.critical_speed(model, method="sparse", first_crossing_only=True)
         out["strict_kmh"] = r3.speed_kmh
     if dense:

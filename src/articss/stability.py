@@ -400,9 +400,10 @@ _MIN_WATCHED = 4
 # just past a crossing (eigenvalue refinement per speed, and speeds); 2-4 of each suffice.
 _TRACK_ITER = 8
 # Sparse method, per shift: the similarity scaling is corrected until the rightmost
-# eigenvector's amplitude varies by less than exp(_SKIN_SPREAD) = 1e3 along the train (the
-# eigenvalue condition number then stays near that of a 10-car consist), at most _SKIN_ITER
-# solves per shift and speed.
+# eigenvalue's condition estimate is below _KAPPA_OK (rounding amplified at most 1e3 times),
+# at most _SKIN_ITER solves per shift and speed. Consists shorter than
+# _SKIN_SPREAD / _SKIN_MIN_RATE are never scaled.
+_KAPPA_OK = 1e3
 _SKIN_SPREAD = 7.0
 _SKIN_ITER = 4
 # Consists shorter than _SKIN_SPREAD / _SKIN_MIN_RATE (~470 m, ~25 cars) are never scaled: at
@@ -410,6 +411,7 @@ _SKIN_ITER = 4
 _SKIN_MIN_RATE = 0.015
 _NCV = 60
 _SKIN_WARN = 20.0
+_WATCH_PER_SHIFT = 2
 
 
 @dataclass
@@ -449,15 +451,15 @@ def _offset(lam: complex) -> complex:
     return lam + 1e-9 * (1 + abs(lam)) * (1 + 1j)
 
 
-def _quadratic_derivative(lam, solve, solve_h, M, C, dC, n, rng):
+def _quadratic_derivative(lam, solve, solve_h, M, C, dC, b):
     """Speed derivative of an eigenvalue of ``(lam^2 M + lam C + K) q = 0``.
 
     ``solve``/``solve_h`` apply ``Q(lam)^-1`` and ``Q(lam)^-H`` from one factorisation; with
     ``lam`` accurate to rounding, one inverse-iteration step from a random vector yields the
     right and left null vectors ``q``, ``p`` (the cheap alternative to a full eigenvector solve).
-    ``d lam/dV = -p^H (lam dC/dV) q / p^H (2 lam M + C) q``.
+    ``b`` is a fixed random start vector, so that a sample does not depend on the order in
+    which speeds are evaluated. ``d lam/dV = -p^H (lam dC/dV) q / p^H (2 lam M + C) q``.
     """
-    b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
     q = solve(b)
     q = solve(q / np.linalg.norm(q))
     p = solve_h(b)
@@ -618,35 +620,8 @@ class _DenseSpectrum:
         return None
 
     def crossing(self, s: _Sample, thr: float, v_hi: float, tol: float) -> float | None:
-        """A speed just past the threshold crossing of the watched eigenvalue of ``s`` whose
-        tangent reaches the threshold first, if that lies in ``(s.v, v_hi]``, else None.
-
-        Only a placement for the next scan sample (a full solve decides there): the branch
-        is followed alone, by Newton in speed on its real part with eigenvalues from
-        :meth:`_eigenvalue_near` (a few ``n x n`` LUs instead of the full solves of the
-        refinement), so the sample lands within ``tol / 20`` past the crossing.
-        """
-        rising = s.d > 0
-        if s.alpha > thr or not rising.any():
-            return None
-        t = np.where(rising, (thr - s.re) / np.where(rising, s.d, 1.0), np.inf)
-        i = int(np.argmin(t))
-        if t[i] > 2 * (v_hi - s.v):
-            return None  # the tangent misses the step by far: no crossing expected in it
-        v, mu = s.v, complex(s.lam[i])
-        for _ in range(_TRACK_ITER):
-            found = self._eigenvalue_near(mu, v)
-            if found is None or found[1].real <= 0:
-                return None
-            mu, dmu = found
-            h = (thr - mu.real) / dmu.real
-            if v + h <= s.v or v + h > 2 * v_hi - s.v:
-                return None
-            if abs(h) < tol / 100:
-                x = v + h + tol / 20
-                return x if s.v < x <= v_hi else None
-            v, mu = v + h, mu + dmu * h  # tangent predictor for the next speed
-        return None
+        """See :func:`_place_crossing`."""
+        return _place_crossing(s, thr, v_hi, tol, lambda mu, v, i: self._eigenvalue_near(mu, v))
 
     def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
         # The Newton iterate lies within tol/10 of the root: its rightmost eigenpair (from the
@@ -664,11 +639,12 @@ class _SparseSpectrum:
     eigenvalues found there are the "watched" set.
 
     Each shift works in its own similarity scaling ``D^-1 Q D``, ``D = diag(exp(beta x))``
-    (:mod:`articss.skin`): the scaling rate ``beta`` of a shift starts from its neighbour's and
-    is corrected by the skin rate of the rightmost eigenvector found there until that
-    eigenvector's amplitude varies by less than ``exp(_SKIN_SPREAD)`` along the train. Short
-    consists never leave ``beta = 0``; without the scaling the hunting eigenvalues of a
-    100-car consist are wrong by more than their distance to the axis.
+    (:mod:`articss.skin`): the scaling rate ``beta`` of a shift starts from its neighbour's;
+    while the condition estimate of the rightmost eigenvalue found there exceeds
+    ``_KAPPA_OK``, it is corrected by half the difference of the skin rates of that
+    eigenvalue's right and left null vectors and the shift is solved again. Consists shorter
+    than ~25 cars are never scaled; without the scaling the hunting eigenvalues of a 100-car
+    consist are wrong by more than their distance to the axis.
     """
 
     name = "sparse"
@@ -685,10 +661,14 @@ class _SparseSpectrum:
         self.n = self.mats["M"].shape[0]
         self.k = min(k, 2 * self.n - 2)
         self.window_hz = window_hz
-        self.rng = np.random.default_rng(0)
         self.labels = tuple(model.dof_labels)
         self.truck_kin = None if window_hz is not None else _truck_kinematic_factor(model)
         self.beta: dict[float, float] = {}  # scaling rate (1/m) per shift frequency (rad/s)
+        self._wbeta: dict[float, np.ndarray] = {}  # scaling of each watched eigenvalue, by speed
+        # One fixed start vector for every inverse iteration: a sample is then a function of
+        # its speed and of the scaling rates (which do depend on the speeds visited before).
+        rng = np.random.default_rng(0)
+        self._b = rng.standard_normal(self.n) + 1j * rng.standard_normal(self.n)
         self._scaled_cache: dict[float, tuple] = {}
 
     def window(self, V: float) -> tuple[float, float]:
@@ -734,21 +714,27 @@ class _SparseSpectrum:
             return 0.0
         return self.beta[min(self.beta, key=lambda u: abs(u - w))]
 
-    def _skin_correction(self, lam: complex, M, C, K) -> float:
-        """Scaling-rate correction (1/m) that balances the right and left null vectors of
-        ``Q(lam)`` along the train: half the difference of their skin rates. A skin mode
-        (right vector at one end, left at the other: ill-conditioned) gives its rate; an
-        edge mode (both at the same end: well-conditioned) gives ~0 and is left alone."""
+    def _skin_correction(self, lam: complex, M, C, K) -> tuple[float, float]:
+        """Condition estimate of ``lam`` in the current scaling and the scaling-rate
+        correction (1/m) that would balance it.
+
+        From the unit right and left null vectors ``q``, ``p`` of ``Q(lam)`` (one sparse LU):
+        the estimate is ``||Q'(lam) q|| / |p^H Q'(lam) q|`` (1 for a normal problem; 1-10
+        measured for every well-conditioned mode, 1e4-1e16 for skin modes in a wrong
+        scaling), the correction half the difference of the two vectors' skin rates (a skin
+        mode has its right vector at one end, its left one at the other)."""
         import scipy.sparse.linalg as spla
 
         from .skin import skin_rate
 
         ls = _offset(lam)
         lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
-        b = self.rng.standard_normal(self.n) + 1j * self.rng.standard_normal(self.n)
-        q, p = lu.solve(b), lu.solve(b, trans="H")
+        q, p = lu.solve(self._b), lu.solve(self._b, trans="H")
         q, p = lu.solve(q / np.linalg.norm(q)), lu.solve(p / np.linalg.norm(p), trans="H")
-        return 0.5 * (skin_rate(q, self.x) - skin_rate(p, self.x))
+        q, p = q / np.linalg.norm(q), p / np.linalg.norm(p)
+        dq = 2 * lam * (M @ q) + C @ q
+        kappa = float(np.linalg.norm(dq) / max(abs(p.conj() @ dq), 1e-300))
+        return kappa, 0.5 * (skin_rate(q, self.x) - skin_rate(p, self.x))
 
     def _arnoldi(self, sigma: complex, M, C, K, vk: float) -> np.ndarray:
         """The ``k`` eigenvalues nearest ``sigma`` (shift-invert ARPACK)."""
@@ -778,8 +764,8 @@ class _SparseSpectrum:
             lam = self._arnoldi(sigma, M, C, K, vk)
             if not scaled:
                 break
-            step = self._skin_correction(complex(lam[np.argmax(lam.real)]), M, C, K)
-            if abs(step) * self.length <= _SKIN_SPREAD:
+            kappa, step = self._skin_correction(complex(lam[np.argmax(lam.real)]), M, C, K)
+            if kappa <= _KAPPA_OK or abs(step) * self.length <= 1.0:
                 break
             beta = float(beta + step)
         self.beta[w] = beta
@@ -793,21 +779,28 @@ class _SparseSpectrum:
         # Shifts 0.5/s right of the axis, spaced so neighbouring search disks overlap.
         spacing = 1.5
         omegas = np.arange(lo + spacing / 2, hi + spacing / 2, spacing)
-        lams, betas = [], []
-        for w in omegas:
+        lams, betas, shifts = [], [], []
+        for j, w in enumerate(omegas):
             lam, beta = self._eigs_at(float(w), V, vk)
             lams.append(lam)
             betas.append(np.full(len(lam), beta))
-        lam, beta = np.concatenate(lams), np.concatenate(betas)
-        keep = lam.imag >= -1e-9 * (1 + np.abs(lam))
-        lam, beta = _dedupe(lam[keep], beta[keep])  # neighbouring shifts find the same ones
+            shifts.append(np.full(len(lam), j))
+        lam, beta, shift = np.concatenate(lams), np.concatenate(betas), np.concatenate(shifts)
+        keep = np.flatnonzero(lam.imag >= -1e-9 * (1 + np.abs(lam)))
+        lam, idx = _dedupe(lam[keep], keep)  # neighbouring shifts find the same ones
         if len(lam) == 0:
             raise RuntimeError(f"sparse search found no eigenvalue at {vk:.1f} km/h")
         order = np.argsort(-lam.real)
-        lam, beta = lam[order], beta[order]
-        # Derivatives cost one sparse LU each: watch the few nearest the threshold only.
+        lam, beta, shift = lam[order], beta[idx[order]], shift[idx[order]]
+        # Derivatives cost one sparse LU each: watch the few nearest the threshold overall and
+        # the top _WATCH_PER_SHIFT of every shift, so that each band (car-body modes, the
+        # hunting band, ...) is watched even when another band holds the rightmost dozen.
         mask = _watch_mask(lam.real, thr, self.watch)
-        watched, wbeta = lam[mask][:3 * _MIN_WATCHED], beta[mask][:3 * _MIN_WATCHED]
+        sel = mask & (np.cumsum(mask) <= 3 * _MIN_WATCHED)
+        if lam[0].real <= thr:
+            for j in np.unique(shift):
+                sel[np.flatnonzero(mask & (shift == j))[:_WATCH_PER_SHIFT]] = True
+        watched, wbeta = lam[sel], beta[sel]
         d = np.empty(len(watched))
         vec = None
         for i, (lm, b) in enumerate(zip(watched, wbeta, strict=True)):
@@ -817,16 +810,82 @@ class _SparseSpectrum:
             ls = _offset(lm)
             lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
             dl, q = _quadratic_derivative(lm, lu.solve, lambda b, lu=lu: lu.solve(b, trans="H"),
-                                          M, C, dC, self.n, self.rng)
+                                          M, C, dC, self._b)
             d[i] = dl.real * KMH
             if i == 0:
                 from .skin import unscale_vector
 
                 vec = unscale_vector(q, self.x, float(b))
+        self._wbeta[vk] = wbeta
         return _Sample(vk, float(lam.real.max()), watched, d, vec)
+
+    def _eigenvalue_near(self, mu: complex, vk: float, beta: float):
+        """The eigenvalue nearest ``mu`` at ``vk`` km/h and its speed derivative (per km/h),
+        in the scaling ``beta``: two-sided Newton (Rayleigh functional) on ``Q``, one sparse
+        LU per step."""
+        import scipy.sparse.linalg as spla
+
+        V = vk * KMH
+        M, K, C0, C1, C2 = self._scaled(beta)
+        C, dC = C0 + C1 / V + C2 * V, -C1 / V**2 + C2
+        for _ in range(_TRACK_ITER):
+            ls = _offset(mu)
+            lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
+            q, p = lu.solve(self._b), lu.solve(self._b, trans="H")
+            q, p = lu.solve(q / np.linalg.norm(q)), lu.solve(p / np.linalg.norm(p), trans="H")
+            pc, Mq, Cq = p.conj(), M @ q, C @ q
+            new = ls - (pc @ (ls * ls * Mq + ls * Cq + K @ q)) / (pc @ (2 * ls * Mq + Cq))
+            if not np.isfinite(new):
+                return None
+            if abs(new - mu) <= 1e-11 * (1 + abs(mu)):
+                dl = -(pc @ (new * (dC @ q))) / (pc @ (2 * new * Mq + Cq))
+                return complex(new), complex(dl) * KMH
+            mu = new
+        return None
+
+    def crossing(self, s: _Sample, thr: float, v_hi: float, tol: float) -> float | None:
+        """See :func:`_place_crossing` (each eigenvalue followed in the scaling it was
+        found in)."""
+        wbeta = self._wbeta[s.v]
+        return _place_crossing(s, thr, v_hi, tol,
+                               lambda mu, v, i: self._eigenvalue_near(mu, v, float(wbeta[i])))
 
     def final_mode(self, model, vk: float, sample: _Sample) -> Mode:
         return _make_mode(complex(sample.lam[0]), sample.vec, self.labels)
+
+
+def _place_crossing(s: _Sample, thr: float, v_hi: float, tol: float,
+                    near: Callable) -> float | None:
+    """A speed just past the threshold crossing of the watched eigenvalue of ``s`` whose
+    tangent reaches the threshold first, if that lies in ``(s.v, v_hi]``, else None.
+
+    Only a placement for the next scan sample (a full solve decides there): the branch
+    is followed alone, by Newton in speed on its real part with eigenvalues from
+    ``near(mu, v, i)`` (the eigenvalue nearest ``mu`` at ``v`` km/h and its derivative per
+    km/h, or None, for watched eigenvalue ``i`` of ``s``: a few ``n x n`` LUs instead of the
+    full solves of the refinement), so the sample lands within ``tol / 20`` past the crossing.
+    """
+    rising = s.d > 0
+    if s.alpha > thr or not rising.any():
+        return None
+    t = np.where(rising, (thr - s.re) / np.where(rising, s.d, 1.0), np.inf)
+    i = int(np.argmin(t))
+    if t[i] > 2 * (v_hi - s.v):
+        return None  # the tangent misses the step by far: no crossing expected in it
+    v, mu = s.v, complex(s.lam[i])
+    for _ in range(_TRACK_ITER):
+        found = near(mu, v, i)
+        if found is None or found[1].real <= 0:
+            return None
+        mu, dmu = found
+        h = (thr - mu.real) / dmu.real
+        if v + h <= s.v or v + h > 2 * v_hi - s.v:
+            return None
+        if abs(h) < tol / 100:
+            x = v + h + tol / 20
+            return x if s.v < x <= v_hi else None
+        v, mu = v + h, mu + dmu * h  # tangent predictor for the next speed
+    return None
 
 
 def _dedupe(lam: np.ndarray, tag: np.ndarray, rtol: float = 1e-7):

@@ -145,12 +145,18 @@ def _point(overrides: Mapping, n_cars, model, params, blocks, vmin_kmh, vmax_kmh
             "damping_ratio": res.damping_ratio, "largest_element": res.largest_element}
 
 
-def _points(points: list[dict], kw: dict) -> list[dict]:
+def _points(points: list[dict], kw: dict, parent_pid: int) -> list[dict]:
     """One task of a study: several points under one BLAS limit (one thread: workers
-    parallelise across points; entering the limit costs ~1.3 ms, ~1.5% of a 10-car point)."""
+    parallelise across points; entering the limit costs ~1.3 ms, ~1.5% of a 10-car point).
+
+    A task running in the parent process (a thread backend) does not enter the limit: the
+    limit is process-wide, so threads entering and leaving it would undo each other's (the
+    parent holds it for the whole study instead)."""
+    import contextlib
+
     from .stability import _blas_limits
 
-    with _blas_limits():
+    with _blas_limits() if os.getpid() != parent_pid else contextlib.nullcontext():
         return [_point(pt, limit_blas=False, **kw) for pt in points]
 
 
@@ -180,12 +186,16 @@ def _run(points: list[dict], n_jobs, progress, backend, **kw) -> list[dict]:
 
     size = max(1, min(_CHUNK, len(points) // (4 * n_jobs)))
     chunks = [points[i:i + size] for i in range(0, len(points), size)]
+    from .stability import _blas_limits
+
     parallel = joblib.Parallel(n_jobs=n_jobs, backend=backend, return_as="generator")
     out: list[dict] = []
-    for res in parallel(joblib.delayed(_points)(chunk, kw) for chunk in chunks):
-        out.extend(res)
-        if progress:
-            progress(len(out) / len(points))
+    pid = os.getpid()
+    with _blas_limits():  # for tasks run as threads of this process
+        for res in parallel(joblib.delayed(_points)(chunk, kw, pid) for chunk in chunks):
+            out.extend(res)
+            if progress:
+                progress(len(out) / len(points))
     return out
 
 
