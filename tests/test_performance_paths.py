@@ -227,3 +227,13 @@ def test_long_step_still_finds_the_narrow_window():
     r = critical_speed(_Window(101.0, 105.0), method="dense", step_kmh=240)
     ((lo, hi),) = r.unstable_ranges_kmh
     assert lo == pytest.approx(101.0, abs=0.02) and hi == pytest.approx(105.0, abs=0.02)
+
+
+@pytest.mark.parametrize("consist", [lambda: articss.articulated(30, "I"),
+                                     lambda: articss.mixed(["conventional", 30, "conventional"])],
+                         ids=["model-I-30", "mixed-30"])
+def test_sparse_matches_dense_long_variants(consist):
+    """The scaled sparse path on consists whose critical mode is not the rear hunting mode."""
+    m = articss.lateral_model(consist())
+    _same(critical_speed(m, method="sparse", first_crossing_only=True),
+          critical_speed(m, method="dense", first_crossing_only=True))
