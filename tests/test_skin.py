@@ -149,3 +149,23 @@ def test_dense_solves_of_long_consists_warn(monkeypatch):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         stability.critical_speed(m, method="sparse", vmin_kmh=300, vmax_kmh=330)
+
+
+def test_bad_input_is_refused():
+    m = _model(2)
+    mats, x = m.sparse_matrices(), dof_positions(m)
+    with pytest.raises(ValueError, match="beta must be finite"):
+        scale_matrices(mats, x, float("nan"))
+    with pytest.raises(ValueError, match="positions are for"):
+        scale_matrices(mats, x[:-1], 0.01)
+    with pytest.raises(ValueError, match="finite numbers"):
+        skin_rate(np.ones(3), np.array([0.0, np.inf, 1.0]))
+    with pytest.raises(ValueError, match="coordinate positions"):
+        unscale_vector(np.ones(4), x, 0.01)
+
+
+def test_studies_refuse_a_bad_step():
+    from articss import studies
+
+    with pytest.raises(ValueError, match="step_kmh"):
+        studies.sweep("conicity", [0.03], step_kmh=-60.0, n_jobs=1)

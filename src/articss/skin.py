@@ -68,8 +68,11 @@ def scale_matrices(mats: dict, x: np.ndarray, beta: float) -> dict:
     """
     import scipy.sparse as sp
 
+    x = _check(x, beta)
     out = {}
     for key, a in mats.items():
+        if a.shape != (len(x), len(x)):
+            raise ValueError(f"matrix {key!r} is {a.shape}, positions are for {len(x)} coordinates")
         a = sp.coo_matrix(a)
         if beta == 0.0:
             out[key] = a.tocsr()
@@ -100,7 +103,10 @@ def skin_rate(vec: np.ndarray, x: np.ndarray, floor: float = 1e-13) -> float:
     float
         Positive when the amplitude grows towards the rear; 0 for fewer than two stations.
     """
-    amp = np.abs(vec)
+    x = _check(x, 0.0)
+    amp = np.abs(np.asarray(vec))
+    if amp.shape != x.shape:
+        raise ValueError(f"vector of length {amp.size} for {x.size} coordinate positions")
     stations, inv = np.unique(x, return_inverse=True)
     peak = np.zeros(len(stations))
     np.maximum.at(peak, inv, amp)
@@ -135,6 +141,9 @@ def unscale_vector(vec: np.ndarray, x: np.ndarray, beta: float) -> np.ndarray:
         ``exp(beta x) * vec``, normalised so that its largest entry has modulus 1 (computed
         in logarithms, so that ``exp(beta x)`` over a long train cannot overflow).
     """
+    x = _check(x, beta)
+    if np.shape(vec) != x.shape:
+        raise ValueError(f"vector of length {np.size(vec)} for {x.size} coordinate positions")
     if beta == 0.0:
         top = np.max(np.abs(vec))
         return vec / top if top > 0 else vec
@@ -142,3 +151,13 @@ def unscale_vector(vec: np.ndarray, x: np.ndarray, beta: float) -> np.ndarray:
         logs = np.log(np.abs(vec)) + beta * x
     shift = np.max(logs[np.isfinite(logs)])
     return vec * np.exp(beta * x - shift)
+
+
+def _check(x, beta: float) -> np.ndarray:
+    """Positions as a finite 1-D float array, and a finite scaling rate."""
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1 or not np.all(np.isfinite(x)):
+        raise ValueError("positions must be a 1-D array of finite numbers (m)")
+    if not np.isfinite(beta):
+        raise ValueError(f"scaling rate beta must be finite (1/m), got {beta!r}")
+    return x
