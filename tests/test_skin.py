@@ -169,3 +169,19 @@ def test_studies_refuse_a_bad_step():
 
     with pytest.raises(ValueError, match="step_kmh"):
         studies.sweep("conicity", [0.03], step_kmh=-60.0, n_jobs=1)
+
+
+def test_sparse_search_warns_when_rounding_could_flip_a_mode(monkeypatch):
+    """An eigenvalue whose condition estimate is large enough for rounding to carry it across
+    the axis is reported, not silently trusted (here the estimate is forced)."""
+    from articss import stability
+
+    orig = stability._quadratic_derivative
+
+    def forced(*a):
+        dl, q, _ = orig(*a)
+        return dl, q, 1e30
+
+    monkeypatch.setattr(stability, "_quadratic_derivative", forced)
+    with pytest.warns(RuntimeWarning, match="ill-conditioned in its shift's scaling"):
+        stability.critical_speed(_model(3), method="sparse", vmin_kmh=250, vmax_kmh=350)

@@ -458,15 +458,19 @@ def _quadratic_derivative(lam, solve, solve_h, M, C, dC, b):
     ``lam`` accurate to rounding, one inverse-iteration step from a random vector yields the
     right and left null vectors ``q``, ``p`` (the cheap alternative to a full eigenvector solve).
     ``b`` is a fixed random start vector, so that a sample does not depend on the order in
-    which speeds are evaluated. ``d lam/dV = -p^H (lam dC/dV) q / p^H (2 lam M + C) q``.
+    which speeds are evaluated. ``d lam/dV = -p^H (lam dC/dV) q / p^H (2 lam M + C) q``; also
+    returns ``q`` and the condition estimate ``||Q'(lam) q|| / |p^H Q'(lam) q|`` (unit ``p``,
+    ``q``).
     """
     q = solve(b)
     q = solve(q / np.linalg.norm(q))
     p = solve_h(b)
     p = solve_h(p / np.linalg.norm(p))
-    num = p.conj() @ (lam * (dC @ q))
-    den = p.conj() @ (2 * lam * (M @ q) + C @ q)
-    return -num / den, q
+    q, p = q / np.linalg.norm(q), p / np.linalg.norm(p)
+    dq = 2 * lam * (M @ q) + C @ q
+    den = p.conj() @ dq
+    kappa = float(np.linalg.norm(dq) / max(abs(den), 1e-300))  # see _SparseSpectrum
+    return -(p.conj() @ (lam * (dC @ q))) / den, q, kappa
 
 
 class _DenseSpectrum:
@@ -665,6 +669,7 @@ class _SparseSpectrum:
         self.truck_kin = None if window_hz is not None else _truck_kinematic_factor(model)
         self.beta: dict[float, float] = {}  # scaling rate (1/m) per shift frequency (rad/s)
         self._wbeta: dict[float, np.ndarray] = {}  # scaling of each watched eigenvalue, by speed
+        self.worst_kappa = 0.0  # largest condition estimate of a watched eigenvalue so far
         # One fixed start vector for every inverse iteration: a sample is then a function of
         # its speed and of the scaling rates (which do depend on the speeds visited before).
         rng = np.random.default_rng(0)
@@ -809,9 +814,20 @@ class _SparseSpectrum:
             dC = -C1 / V**2 + C2
             ls = _offset(lm)
             lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
-            dl, q = _quadratic_derivative(lm, lu.solve, lambda b, lu=lu: lu.solve(b, trans="H"),
-                                          M, C, dC, self._b)
+            dl, q, kappa = _quadratic_derivative(
+                lm, lu.solve, lambda b, lu=lu: lu.solve(b, trans="H"), M, C, dC, self._b)
             d[i] = dl.real * KMH
+            self.worst_kappa = max(self.worst_kappa, kappa)
+            # Rounding moves an eigenvalue by about eps * condition * |lam|: say so when that
+            # could put it on the other side of the axis (a mode of another skin rate than
+            # its shift's rightmost one, e.g. a hunting mode found at a car-body shift).
+            if lm.real + np.finfo(float).eps * kappa * abs(lm) > thr and lm.real <= thr:
+                import warnings
+
+                warnings.warn(
+                    f"sparse search at {vk:.2f} km/h: eigenvalue {lm:.4g} is ill-conditioned in "
+                    f"its shift's scaling (estimate {kappa:.1e}); whether it is stable is "
+                    "uncertain", RuntimeWarning, stacklevel=2)
             if i == 0:
                 from .skin import unscale_vector
 
