@@ -451,6 +451,34 @@ def _offset(lam: complex) -> complex:
     return lam + 1e-9 * (1 + abs(lam)) * (1 + 1j)
 
 
+def _null_pair(solve, solve_h, b):
+    """Right and left null vectors ``q``, ``p`` of a nearly singular ``Q`` (unit length):
+    two steps of inverse iteration each from the fixed start vector ``b``, with
+    ``solve``/``solve_h`` applying ``Q^-1`` and ``Q^-H`` from one factorisation."""
+    q = solve(b)
+    q = solve(q / np.linalg.norm(q))
+    p = solve_h(b)
+    p = solve_h(p / np.linalg.norm(p))
+    return q / np.linalg.norm(q), p / np.linalg.norm(p)
+
+
+def _nearest_eigenvalue(mu: complex, null_pair: Callable, M, C, K, dC):
+    """The eigenvalue of ``Q(l) = l^2 M + l C + K`` nearest ``mu`` and its speed derivative
+    (per m/s): two-sided Newton (Rayleigh functional), ``null_pair(l)`` giving the null
+    vectors of ``Q`` at the offset point ``l`` (one LU per step). None if it fails."""
+    for _ in range(_TRACK_ITER):
+        ls = _offset(mu)
+        q, p = null_pair(ls)
+        pc, Mq, Cq = p.conj(), M @ q, C @ q
+        new = ls - (pc @ (ls * ls * Mq + ls * Cq + K @ q)) / (pc @ (2 * ls * Mq + Cq))
+        if not np.isfinite(new):
+            return None
+        if abs(new - mu) <= 1e-11 * (1 + abs(mu)):
+            return complex(new), complex(-(pc @ (new * (dC @ q))) / (pc @ (2 * new * Mq + Cq)))
+        mu = new
+    return None
+
+
 def _quadratic_derivative(lam, solve, solve_h, M, C, dC, b):
     """Speed derivative of an eigenvalue of ``(lam^2 M + lam C + K) q = 0``.
 
@@ -462,15 +490,17 @@ def _quadratic_derivative(lam, solve, solve_h, M, C, dC, b):
     returns ``q`` and the condition estimate ``||Q'(lam) q|| / |p^H Q'(lam) q|`` (unit ``p``,
     ``q``).
     """
-    q = solve(b)
-    q = solve(q / np.linalg.norm(q))
-    p = solve_h(b)
-    p = solve_h(p / np.linalg.norm(p))
-    q, p = q / np.linalg.norm(q), p / np.linalg.norm(p)
+    q, p = _null_pair(solve, solve_h, b)
+    den = p.conj() @ (2 * lam * (M @ q) + C @ q)
+    return -(p.conj() @ (lam * (dC @ q))) / den, q, _kappa(lam, q, p, M, C)
+
+
+def _kappa(lam, q, p, M, C) -> float:
+    """Condition estimate ``||Q'(lam) q|| / |p^H Q'(lam) q|`` of an eigenvalue from its unit
+    null vectors: 1 for a normal problem, 1-10 measured for well-conditioned modes of the
+    lateral models, 1e4-1e16 for skin modes in an unsuitable scaling (:mod:`articss.skin`)."""
     dq = 2 * lam * (M @ q) + C @ q
-    den = p.conj() @ dq
-    kappa = float(np.linalg.norm(dq) / max(abs(den), 1e-300))  # see _SparseSpectrum
-    return -(p.conj() @ (lam * (dC @ q))) / den, q, kappa
+    return float(np.linalg.norm(dq) / max(abs(p.conj() @ dq), 1e-300))
 
 
 class _DenseSpectrum:
@@ -557,11 +587,7 @@ class _DenseSpectrum:
                 return self._solve(lu, piv, x, trans=trans)[0]
         if info < 0:  # pragma: no cover
             raise RuntimeError(f"LU of the quadratic matrix failed (info={info}) at {vk:.3f} km/h")
-        q = solve(b, 0)
-        q = solve(q / np.linalg.norm(q), 0)
-        p = solve(b, 2)
-        p = solve(p / np.linalg.norm(p), 2)
-        return q, p
+        return _null_pair(lambda x: solve(x, 0), lambda x: solve(x, 2), b)
 
     def _state_matrix(self, V: float) -> np.ndarray:
         """``A(V)``, updating only the block that depends on speed (the wheelset velocity
@@ -605,23 +631,15 @@ class _DenseSpectrum:
         return _Sample(vk, alpha, watched, d, vec)
 
     def _eigenvalue_near(self, mu: complex, vk: float) -> tuple[complex, complex] | None:
-        """The eigenvalue nearest ``mu`` at ``vk`` km/h and its speed derivative (per km/h):
-        two-sided Newton (Rayleigh functional) on ``Q``, each step from one LU."""
+        """The eigenvalue nearest ``mu`` at ``vk`` km/h and its speed derivative (per km/h),
+        by :func:`_nearest_eigenvalue` with banded LUs."""
         V, n = vk * KMH, self.n
-        for _ in range(_TRACK_ITER):
-            ls = _offset(mu)
-            q, p = self._null_vectors(self._q_stack(np.array([ls]), V)[0].reshape(n, -1).T, vk)
-            C = self.C0p + self.C1p / V + self.C2p * V
-            Qq = ls * ls * (self.Mp @ q) + ls * (C @ q) + self.Kp @ q
-            step = (p.conj() @ Qq) / (p.conj() @ (2 * ls * (self.Mp @ q) + C @ q))
-            new = ls - step
-            if not np.isfinite(new):
-                return None
-            if abs(new - mu) <= 1e-11 * (1 + abs(mu)):
-                dl = self._derivatives(np.array([new]), q[None], p[None], V)[0]
-                return complex(new), complex(dl) * KMH
-            mu = new
-        return None
+        C = self.C0p + self.C1p / V + self.C2p * V
+        found = _nearest_eigenvalue(
+            mu, lambda ls: self._null_vectors(self._q_stack(np.array([ls]), V)[0]
+                                              .reshape(n, -1).T, vk),
+            self.Mp, C, self.Kp, -self.C1p / V**2 + self.C2p)
+        return None if found is None else (found[0], found[1] * KMH)
 
     def crossing(self, s: _Sample, thr: float, v_hi: float, tol: float) -> float | None:
         """See :func:`_place_crossing`."""
@@ -675,6 +693,7 @@ class _SparseSpectrum:
         rng = np.random.default_rng(0)
         self._b = rng.standard_normal(self.n) + 1j * rng.standard_normal(self.n)
         self._scaled_cache: dict[float, tuple] = {}
+        self._at_cache: dict[tuple, tuple] = {}
 
     def window(self, V: float) -> tuple[float, float]:
         """Frequency window (rad/s) searched at speed ``V`` (m/s)."""
@@ -728,18 +747,10 @@ class _SparseSpectrum:
         measured for every well-conditioned mode, 1e4-1e16 for skin modes in a wrong
         scaling), the correction half the difference of the two vectors' skin rates (a skin
         mode has its right vector at one end, its left one at the other)."""
-        import scipy.sparse.linalg as spla
-
         from .skin import skin_rate
 
-        ls = _offset(lam)
-        lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
-        q, p = lu.solve(self._b), lu.solve(self._b, trans="H")
-        q, p = lu.solve(q / np.linalg.norm(q)), lu.solve(p / np.linalg.norm(p), trans="H")
-        q, p = q / np.linalg.norm(q), p / np.linalg.norm(p)
-        dq = 2 * lam * (M @ q) + C @ q
-        kappa = float(np.linalg.norm(dq) / max(abs(p.conj() @ dq), 1e-300))
-        return kappa, 0.5 * (skin_rate(q, self.x) - skin_rate(p, self.x))
+        q, p = _null_pair(*self._solvers(_offset(lam), M, C, K), self._b)
+        return _kappa(lam, q, p, M, C), 0.5 * (skin_rate(q, self.x) - skin_rate(p, self.x))
 
     def _arnoldi(self, sigma: complex, M, C, K, vk: float) -> np.ndarray:
         """The ``k`` eigenvalues nearest ``sigma`` (shift-invert ARPACK)."""
@@ -764,8 +775,7 @@ class _SparseSpectrum:
         beta = self._initial_beta(w)
         scaled = self.length * _SKIN_MIN_RATE > _SKIN_SPREAD  # else: too short to matter
         for _ in range(_SKIN_ITER):
-            M, K, C0, C1, C2 = self._scaled(beta)
-            C = C0 + C1 / V + C2 * V
+            M, K, C, _ = self._at(beta, V)
             lam = self._arnoldi(sigma, M, C, K, vk)
             if not scaled:
                 break
@@ -777,7 +787,6 @@ class _SparseSpectrum:
         return lam, beta
 
     def __call__(self, vk: float, thr: float) -> _Sample:
-        import scipy.sparse.linalg as spla
 
         V = vk * KMH
         lo, hi = self.window(V)
@@ -809,13 +818,9 @@ class _SparseSpectrum:
         d = np.empty(len(watched))
         vec = None
         for i, (lm, b) in enumerate(zip(watched, wbeta, strict=True)):
-            M, K, C0, C1, C2 = self._scaled(float(b))
-            C = C0 + C1 / V + C2 * V
-            dC = -C1 / V**2 + C2
-            ls = _offset(lm)
-            lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
-            dl, q, kappa = _quadratic_derivative(
-                lm, lu.solve, lambda b, lu=lu: lu.solve(b, trans="H"), M, C, dC, self._b)
+            M, K, C, dC = self._at(float(b), V)
+            dl, q, kappa = _quadratic_derivative(lm, *self._solvers(_offset(lm), M, C, K), M, C,
+                                                 dC, self._b)
             d[i] = dl.real * KMH
             self.worst_kappa = max(self.worst_kappa, kappa)
             # Rounding moves an eigenvalue by about eps * condition * |lam|: say so when that
@@ -837,27 +842,29 @@ class _SparseSpectrum:
 
     def _eigenvalue_near(self, mu: complex, vk: float, beta: float):
         """The eigenvalue nearest ``mu`` at ``vk`` km/h and its speed derivative (per km/h),
-        in the scaling ``beta``: two-sided Newton (Rayleigh functional) on ``Q``, one sparse
-        LU per step."""
+        in the scaling ``beta``, by :func:`_nearest_eigenvalue` with sparse LUs."""
+        M, K, C, dC = self._at(beta, vk * KMH)
+        found = _nearest_eigenvalue(mu, lambda ls: _null_pair(*self._solvers(ls, M, C, K),
+                                                               self._b), M, C, K, dC)
+        return None if found is None else (found[0], found[1] * KMH)
+
+    def _at(self, beta: float, V: float) -> tuple:
+        """``M, K, C(V), dC/dV`` in the scaling ``beta`` (cached: many shifts and watched
+        eigenvalues of one speed share a scaling)."""
+        key = (beta, V)
+        if key not in self._at_cache:
+            if len(self._at_cache) > 64:
+                self._at_cache.clear()
+            M, K, C0, C1, C2 = self._scaled(beta)
+            self._at_cache[key] = (M, K, C0 + C1 / V + C2 * V, -C1 / V**2 + C2)
+        return self._at_cache[key]
+
+    def _solvers(self, ls: complex, M, C, K):
+        """``Q(ls)^-1`` and ``Q(ls)^-H`` from one sparse LU."""
         import scipy.sparse.linalg as spla
 
-        V = vk * KMH
-        M, K, C0, C1, C2 = self._scaled(beta)
-        C, dC = C0 + C1 / V + C2 * V, -C1 / V**2 + C2
-        for _ in range(_TRACK_ITER):
-            ls = _offset(mu)
-            lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
-            q, p = lu.solve(self._b), lu.solve(self._b, trans="H")
-            q, p = lu.solve(q / np.linalg.norm(q)), lu.solve(p / np.linalg.norm(p), trans="H")
-            pc, Mq, Cq = p.conj(), M @ q, C @ q
-            new = ls - (pc @ (ls * ls * Mq + ls * Cq + K @ q)) / (pc @ (2 * ls * Mq + Cq))
-            if not np.isfinite(new):
-                return None
-            if abs(new - mu) <= 1e-11 * (1 + abs(mu)):
-                dl = -(pc @ (new * (dC @ q))) / (pc @ (2 * new * Mq + Cq))
-                return complex(new), complex(dl) * KMH
-            mu = new
-        return None
+        lu = spla.splu((ls * ls * M + ls * C + K).tocsc(), permc_spec="COLAMD")
+        return lu.solve, lambda x: lu.solve(x, trans="H")
 
     def crossing(self, s: _Sample, thr: float, v_hi: float, tol: float) -> float | None:
         """See :func:`_place_crossing` (each eigenvalue followed in the scaling it was
