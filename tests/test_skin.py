@@ -140,7 +140,7 @@ def test_dense_solves_of_long_consists_warn(monkeypatch):
         stability._warn_skin(_model(55), "x")  # the "auto" limit of the dense method: silent
     with pytest.warns(RuntimeWarning, match="skin effect"):
         stability._warn_skin(_model(80), "x")
-    monkeypatch.setattr(stability, "_SKIN_WARN", 1.0)  # a 10-car consist stands in
+    monkeypatch.setattr(stability, "_SKIN_WARN_LENGTH", 1.0 / 0.015)  # 10 cars stand in
     m = _model(10)
     with pytest.warns(RuntimeWarning, match="method='dense'"):
         stability.critical_speed(m, method="dense", first_crossing_only=True)

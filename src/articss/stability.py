@@ -230,14 +230,15 @@ def _fo(model) -> FirstOrder:
 
 def _warn_skin(model, what: str) -> None:
     """Warn when a dense, unscaled eigen-solve cannot be trusted: the hunting eigenvalues'
-    condition number grows ~exp(0.016 x length) (skin effect, :mod:`articss.skin`); past
-    ``_SKIN_WARN`` (~1300 m, ~70 cars; ~1e9) rounding moves them by ~1e-6 1/s and more."""
+    condition number grows ~exp(0.015 x length) (skin effect, :mod:`articss.skin`); past
+    ``_SKIN_WARN_LENGTH`` (~1330 m, ~70 cars; ~1e9) rounding moves them by ~1e-6 1/s and
+    more."""
     if getattr(model, "consist", None) is None:
         return
     from .skin import dof_positions
 
     length = float(np.ptp(dof_positions(model)))
-    if length * _SKIN_MIN_RATE > _SKIN_WARN:
+    if length > _SKIN_WARN_LENGTH:
         import warnings
 
         warnings.warn(
@@ -401,16 +402,16 @@ _MIN_WATCHED = 4
 _TRACK_ITER = 8
 # Sparse method, per shift: the similarity scaling is corrected until the rightmost
 # eigenvalue's condition estimate is below _KAPPA_OK (rounding amplified at most 1e3 times),
-# at most _SKIN_ITER solves per shift and speed. Consists shorter than
-# _SKIN_SPREAD / _SKIN_MIN_RATE are never scaled.
+# at most _SKIN_ITER solves per shift and speed.
 _KAPPA_OK = 1e3
-_SKIN_SPREAD = 7.0
 _SKIN_ITER = 4
-# Consists shorter than _SKIN_SPREAD / _SKIN_MIN_RATE (~470 m, ~25 cars) are never scaled: at
-# the baseline's skin rate (0.015-0.02 1/m) their condition numbers stay below ~1e3.
-_SKIN_MIN_RATE = 0.015
+# Train lengths (m) from which the skin effect matters. At the baseline's skin rate
+# (0.015-0.02 1/m) the hunting condition number grows ~exp(0.015 x length): below ~470 m
+# (~25 cars, ~1e3) the sparse search never scales; beyond ~1330 m (~70 cars, ~1e9) an
+# unscaled dense solve is reported as untrustworthy.
+_SKIN_LENGTH = 7.0 / 0.015
+_SKIN_WARN_LENGTH = 20.0 / 0.015
 _NCV = 60
-_SKIN_WARN = 20.0
 _WATCH_PER_SHIFT = 2
 
 
@@ -687,7 +688,6 @@ class _SparseSpectrum:
         self.truck_kin = None if window_hz is not None else _truck_kinematic_factor(model)
         self.beta: dict[float, float] = {}  # scaling rate (1/m) per shift frequency (rad/s)
         self._wbeta: dict[float, np.ndarray] = {}  # scaling of each watched eigenvalue, by speed
-        self.worst_kappa = 0.0  # largest condition estimate of a watched eigenvalue so far
         # One fixed start vector for every inverse iteration: a sample is then a function of
         # its speed and of the scaling rates (which do depend on the speeds visited before).
         rng = np.random.default_rng(0)
@@ -773,7 +773,7 @@ class _SparseSpectrum:
         """Eigenvalues nearest the shift ``0.5 + i w`` and the scaling rate they were found in."""
         sigma = 0.5 + 1j * w
         beta = self._initial_beta(w)
-        scaled = self.length * _SKIN_MIN_RATE > _SKIN_SPREAD  # else: too short to matter
+        scaled = self.length > _SKIN_LENGTH  # else: too short to matter
         for _ in range(_SKIN_ITER):
             M, K, C, _ = self._at(beta, V)
             lam = self._arnoldi(sigma, M, C, K, vk)
@@ -822,7 +822,6 @@ class _SparseSpectrum:
             dl, q, kappa = _quadratic_derivative(lm, *self._solvers(_offset(lm), M, C, K), M, C,
                                                  dC, self._b)
             d[i] = dl.real * KMH
-            self.worst_kappa = max(self.worst_kappa, kappa)
             # Rounding moves an eigenvalue by about eps * condition * |lam|: say so when that
             # could put it on the other side of the axis (a mode of another skin rate than
             # its shift's rightmost one, e.g. a hunting mode found at a car-body shift).
