@@ -109,6 +109,11 @@ class TrackingResult:
         Similarity scaling rate used at the end (1/m; 0 = unscaled).
     history : tuple of (float, float)
         ``(speed_kmh, frequency_hz)`` of the seed and every iterate.
+    null_vectors : tuple of numpy.ndarray or None
+        Right and left null vectors of ``Q`` at the crossing, in the tracker's own banded
+        order and scaling, and that banded layout: the ``start=`` of a continuation (the
+        next point of a parameter map, :mod:`articss.continuation`), not a mode shape (that
+        is ``mode_shape``).
     """
 
     speed_kmh: float | None
@@ -124,6 +129,7 @@ class TrackingResult:
     residual: float | None = None
     beta_per_m: float = 0.0
     history: tuple = field(default=(), repr=False)
+    null_vectors: tuple | None = field(default=None, repr=False, compare=False)
 
     @property
     def confirmed(self) -> bool | None:
@@ -148,23 +154,54 @@ class TrackingResult:
 
 
 class _BandedStiffness:
-    """``Q(i omega, V)`` of a sparse model in banded storage, scaled and RCM-ordered."""
+    """``Q(i omega, V)`` of a sparse model in banded storage, scaled and RCM-ordered.
 
-    def __init__(self, mats: dict, x: np.ndarray):
+    ``like``: the banded stiffness of a neighbouring model (the previous point of a map);
+    when every matrix has its sparsity pattern, its ordering and layout are reused (only the
+    values are read), which saves the union pattern and the reverse Cuthill-McKee order.
+    """
+
+    def __init__(self, mats: dict, x: np.ndarray, like: _BandedStiffness | None = None):
         import scipy.sparse as sp
         from scipy.linalg.lapack import get_lapack_funcs
+
+        csr = {k: sp.csr_matrix(mats[k]) for k in _KEYS}
+        pattern = {k: (a.indptr, a.indices) for k, a in csr.items()}
+        if like is not None and like.same_pattern(pattern):
+            for name in ("n", "perm", "rows", "cols", "indptr", "kl", "ku", "_pos",
+                         "_pattern", "_gbtrf", "_gbtrs"):
+                setattr(self, name, getattr(like, name))
+        else:
+            self._layout(csr)
+            self._pattern = pattern
+            self._gbtrf, self._gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), dtype=complex)
+        self.x = np.asarray(x, float)
+        self.xp = self.x[self.perm]
+        self.raw = {}
+        for k, a in csr.items():
+            d = np.zeros(len(self.rows))
+            np.add.at(d, self._pos[k], a.data)
+            self.raw[k] = d
+        self.set_beta(0.0)
+
+    def same_pattern(self, pattern: dict) -> bool:
+        """Whether every matrix of ``pattern`` (CSR ``indptr``, ``indices``) is laid out so."""
+        return all(np.array_equal(pattern[k][0], self._pattern[k][0])
+                   and np.array_equal(pattern[k][1], self._pattern[k][1]) for k in _KEYS)
+
+    def _layout(self, csr: dict) -> None:
+        import scipy.sparse as sp
         from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-        n = self.n = mats["M"].shape[0]
-        coo = {k: sp.coo_matrix(mats[k]) for k in _KEYS}
+        n = self.n = csr["M"].shape[0]
         union = sp.csr_matrix((n, n))
-        for a in coo.values():
-            union = union + abs(sp.csr_matrix(a))
+        for a in csr.values():
+            union = union + abs(a)
         union = sp.csr_matrix(union)
         perm = reverse_cuthill_mckee(union + union.T, symmetric_mode=True)
         inv = np.empty(n, int)
         inv[perm] = np.arange(n)
-        self.perm, self.x = perm, np.asarray(x, float)
+        self.perm = perm
         u = union.tocoo()
         # Union pattern in permuted, row-major order: then it is directly a CSR data layout.
         r, c = inv[u.row], inv[u.col]
@@ -173,17 +210,12 @@ class _BandedStiffness:
         keys = r * n + c
         self.rows, self.cols = r, c
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(r, minlength=n))])
-        self.raw = {}
-        for k, a in coo.items():
-            pos = np.searchsorted(keys, inv[a.row] * n + inv[a.col])
-            d = np.zeros(len(keys))
-            np.add.at(d, pos, a.data)
-            self.raw[k] = d
+        self._pos = {}
+        for k, a in csr.items():
+            rows = np.repeat(np.arange(n), np.diff(a.indptr))
+            self._pos[k] = np.searchsorted(keys, inv[rows] * n + inv[a.indices])
         self.kl = int(max(0, (r - c).max(initial=0)))
         self.ku = int(max(0, (c - r).max(initial=0)))
-        self.xp = self.x[perm]
-        self._gbtrf, self._gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), dtype=complex)
-        self.set_beta(0.0)
 
     def set_beta(self, beta: float) -> None:
         """Scale every entry by ``exp(beta (x_col - x_row))`` (``D^-1 A D``)."""
@@ -191,10 +223,16 @@ class _BandedStiffness:
         f = np.exp(self.beta * (self.xp[self.cols] - self.xp[self.rows]))
         self.data = {k: d * f for k, d in self.raw.items()}
 
-    def csr(self, data):
-        import scipy.sparse as sp
+    def matvec(self, data, q):
+        """``A q`` for ``A`` with ``data`` on the union pattern (no sparse-matrix object:
+        building one costs more than the product at map-point sizes)."""
+        prod = data * q[self.cols]
+        return (np.bincount(self.rows, prod.real, self.n)
+                + 1j * np.bincount(self.rows, prod.imag, self.n))
 
-        return sp.csr_matrix((data, self.cols, self.indptr), shape=(self.n, self.n))
+    def form(self, p, data, q):
+        """``p^H A q`` for ``A`` with ``data`` on the union pattern."""
+        return np.sum(np.conj(p[self.rows]) * data * q[self.cols])
 
     def parts(self, w: float, v: float):
         """Data of ``Q``, ``dQ/d omega``, ``dQ/dV`` at ``(omega, V)`` on the union pattern."""
@@ -241,7 +279,8 @@ def _failed(msg, it, hist, beta) -> TrackingResult:
 def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float, *,
                          tol_kmh: float = 0.01, max_iter: int = 20,
                          beta_per_m: float | None = None, radius_kmh: float = 100.0,
-                         vmin_kmh: float = 20.0) -> TrackingResult:
+                         vmin_kmh: float = 20.0,
+                         start: TrackingResult | None = None) -> TrackingResult:
     """Newton's method on ``(omega, V)`` for ``det Q(i omega, V) = 0`` from a seed.
 
     Parameters
@@ -266,6 +305,14 @@ def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float,
         iteration unconverged, so that "near the seed" has a stated meaning.
     vmin_kmh : float
         Lower end (km/h) of the ``"full"`` verification.
+    start : TrackingResult, optional
+        A converged result of a *neighbouring* model with the same coordinates (the previous
+        point of a parameter map): its null vectors start the inverse iteration and its
+        scaling rate is used (unless ``beta_per_m`` is given). Inverse iteration from a
+        random vector goes to the eigenvalue of ``Q`` nearest zero, which inside a hunting
+        band of nearly equal frequencies may belong to another member than the neighbour's;
+        from the neighbour's own vectors the first Newton step is first-order perturbation
+        of the neighbour's eigenvalue, i.e. it follows that branch.
 
     Returns
     -------
@@ -282,25 +329,35 @@ def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float,
     mats = model.sparse_matrices()
     x = (dof_positions(model) if getattr(model, "consist", None) is not None
          else np.zeros(mats["M"].shape[0]))
-    bq = _BandedStiffness(mats, x)
+    like = start.null_vectors[2] if start is not None and start.null_vectors else None
+    bq = _BandedStiffness(mats, x, like)
     n = bq.n
-    rng = np.random.default_rng(0)
-    q = rng.standard_normal(n) + 1j * rng.standard_normal(n)
-    p = q.copy()
+    warm = (start is not None and start.null_vectors is not None
+            and start.null_vectors[0].shape == (n,))
+    if warm:
+        q, p = (np.array(a, complex) for a in start.null_vectors[:2])
+        if beta_per_m is None:
+            beta_per_m = start.beta_per_m
+    else:
+        rng = np.random.default_rng(0)
+        q = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+        p = q.copy()
     w, v = 2 * np.pi * float(seed_frequency_hz), float(seed_speed_kmh) * KMH
     hist = [(float(v / KMH), float(w / (2 * np.pi)))]
     beta = 0.0 if beta_per_m is None else float(beta_per_m)
     bq.set_beta(beta)
 
-    def at(w, v, q, p):
+    def at(w, v, q, p, steps=2):
         qd, qw, qv = bq.parts(w, v)
+        if steps == 0:  # the start vectors as they are (no LU)
+            return qd, qw, qv, q / np.linalg.norm(q), p / np.linalg.norm(p)
         solve = bq.factor(qd)
         if solve is None:  # exactly singular: a hair off the point
             qd, qw, qv = bq.parts(w * (1 + 1e-13), v)
             solve = bq.factor(qd)
             if solve is None:
                 return None
-        pair = _null_pair(solve, q, p)
+        pair = _null_pair(solve, q, p, steps)
         if pair is None:
             return None
         q, p = pair
@@ -314,7 +371,7 @@ def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float,
                 return _failed("LU or inverse iteration failed at the seed (singular, or the "
                                "null vectors left the floating-point range)", 0, hist, beta)
             qd, qw, _, q, p = got
-            dq = bq.csr(qw) @ q
+            dq = bq.matvec(qw, q)
             kappa = np.linalg.norm(dq) / max(abs(np.vdot(p, dq)), 1e-300)
             if kappa <= _KAPPA_OK:
                 break
@@ -322,15 +379,17 @@ def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float,
             bq.set_beta(beta)  # q, p stay as start vectors of the next inverse iteration
     converged, it, step_v = False, 0, np.inf
     for it in range(1, max_iter + 1):
-        got = at(w, v, q, p)
+        # From a neighbour's vectors the first step is first-order perturbation of its
+        # eigenvalue (inverse iteration first could pull towards another band member).
+        got = at(w, v, q, p, 0 if (warm and it == 1) else 2)
         if got is None:
             return _failed(f"LU or inverse iteration failed at iterate {it} (singular, or the "
                            "null vectors left the floating-point range)", it, hist, beta)
         qd, qw, qv, q, p = got
         pq = np.vdot(p, q)
-        mu = np.vdot(p, bq.csr(qd) @ q) / pq
-        mw = np.vdot(p, bq.csr(qw) @ q) / pq
-        mv = np.vdot(p, bq.csr(qv) @ q) / pq
+        mu = bq.form(p, qd, q) / pq
+        mw = bq.form(p, qw, q) / pq
+        mv = bq.form(p, qv, q) / pq
         jac = np.array([[mw.real, mv.real], [mw.imag, mv.imag]])
         try:
             dw, dv = np.linalg.solve(jac, [-mu.real, -mu.imag])
@@ -359,12 +418,11 @@ def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float,
     if got is None:
         return _failed("LU failed at the converged point", it, hist, beta)
     qd, qw, qv, q, p = got
-    qmat = bq.csr(qd)
     pq = np.vdot(p, q)
-    mu = np.vdot(p, qmat @ q) / pq
+    mu = bq.form(p, qd, q) / pq
     residual = float(abs(mu) / max(np.abs(qd).max(), 1e-300))
     # d lambda/dV = -p^H Q_V q / p^H Q_s q, with Q_s = dQ/ds = -i dQ/d omega.
-    dlam = -np.vdot(p, bq.csr(qv) @ q) / np.vdot(p, bq.csr(-1j * qw) @ q)
+    dlam = -bq.form(p, qv, q) / bq.form(p, -1j * qw, q)
     vec = np.empty(n, complex)
     vec[bq.perm] = q
     vec = unscale_vector(vec, x, beta)
@@ -376,4 +434,4 @@ def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float,
            f"(largest element {labels[k]}; {'destabilising' if dlam.real > 0 else 'STABILISING'}"
            f" crossing)")
     return TrackingResult(speed, freq, it, True, msg, None, labels[k], shape, labels,
-                          float(dlam.real) * KMH, residual, beta, tuple(hist))
+                          float(dlam.real) * KMH, residual, beta, tuple(hist), (q, p, bq))
