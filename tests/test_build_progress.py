@@ -28,6 +28,22 @@ def test_build_reports_progress_and_builds_the_same_model():
     assert model.output_names == plain.output_names
 
 
+def test_named_outputs_are_made_on_first_use_and_equal_the_eager_ones():
+    consist = articulated(3)
+    eager = lateral_model(consist, progress=lambda f: None)  # a progress build makes them
+    assert not eager._outputs_pending
+    lazy = lateral_model(consist)
+    assert lazy._outputs_pending  # a stability search never reads them
+    critical_speed(lazy, vmin_kmh=200.0, vmax_kmh=400.0, first_crossing_only=True)
+    assert lazy._outputs_pending
+    assert lazy.output_names == eager.output_names  # made now
+    assert not lazy._outputs_pending
+    name = "car2_floor_y_acc"
+    a = eager.frequency_response(300 / 3.6, frequencies_hz=[0.5, 2.0], outputs=[name])
+    b = lazy.frequency_response(300 / 3.6, frequencies_hz=[0.5, 2.0], outputs=[name])
+    assert np.array_equal(a.frdata, b.frdata)
+
+
 def test_tracked_critical_speed_reports_progress():
     model = lateral_model(articulated(60))
     seen: list[float] = []

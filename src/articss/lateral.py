@@ -172,6 +172,7 @@ class LateralModel(SecondOrderModel):
     """
 
     kind = "lateral"
+    _outputs_pending = False  # set by __init__ once the coordinate outputs exist
 
     def __init__(self, consist: Consist, options: LateralOptions | None = None,
                  progress=None):
@@ -201,12 +202,29 @@ class LateralModel(SecondOrderModel):
         super().__init__(labels, mats["M"], mats["K0"], mats["C0"], mats["C1"], mats["C2"],
                          input_names=input_names, B=B, consist=consist, sparse=mats)
         self._track = None  # the track input matrices, made on first use (track_inputs)
-        self.outputs.n_track = len(self.track_input_names)
+        self._outputs.n_track = len(self.track_input_names)
         self._report(0.65)
-        make_outputs(self, None if progress is None else (
-            lambda f: self._report(0.65 + 0.35 * f)))
+        # The named outputs (a fifth of a 10-car build, 0.8 ms) are made on first use: a
+        # stability search or a map point never reads them. A build that reports progress
+        # makes them now, so that its progress covers the whole model.
+        self._outputs_pending = True
+        if progress is not None:
+            _ = self.outputs
         self._report(1.0)
         self._progress = None
+
+    @property
+    def outputs(self):
+        """Named outputs (:class:`articss.channels.OutputSet`), made on first use."""
+        if self._outputs_pending:
+            self._outputs_pending = False
+            make_outputs(self, None if self._progress is None else (
+                lambda f: self._report(0.65 + 0.35 * f)))
+        return self._outputs
+
+    @outputs.setter
+    def outputs(self, value) -> None:
+        self._outputs = value
 
     def _report(self, fraction: float) -> None:
         if self._progress is not None:
