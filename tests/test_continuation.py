@@ -7,14 +7,13 @@ with the same outcome class and the same critical-mode location.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import pytest
 
 from articss import continuation as cont
 from articss import studies
 from articss.parameters import load_parameters
+from articss.tracking import track_critical_speed
 
 C_JTM = load_parameters()["c_jtm"]
 
@@ -57,46 +56,114 @@ def test_continued_map_equals_the_dense_map(maps):
 def test_continuation_off_is_the_old_path(maps):
     dense, _ = maps
     assert set(dense["obtained"]) == {"direct"}
-    axes = {"conicity": [0.02, 0.03], "c_jtm": [C_JTM]}
+    assert set(dense["verified"]) == {""}
+    axes = {"conicity": [0.02, 0.021], "c_jtm": [C_JTM]}
     rows = [studies.critical_point({"conicity": v, "c_jtm": C_JTM}, n_cars=3)
-            for v in (0.02, 0.03)]
-    table = studies.grid(axes, n_cars=3, n_jobs=1)  # default: off
-    assert set(table["obtained"]) == {"direct"}
-    assert list(table["critical_speed_kmh"]) == [r["critical_speed_kmh"] for r in rows]
+            for v in (0.02, 0.021)]
+    off = studies.grid(axes, n_cars=3, n_jobs=1, continuation=False)
+    assert set(off["obtained"]) == {"direct"}
+    assert list(off["critical_speed_kmh"]) == [r["critical_speed_kmh"] for r in rows]
+    # The default of a map is on where it applies: the first point by the ordinary search,
+    # the second continued, equal to its ordinary search to the tolerance.
+    on = studies.grid(axes, n_cars=3, n_jobs=1)
+    assert list(on["obtained"]) == ["direct", "continued"]
+    assert on["critical_speed_kmh"][0] == rows[0]["critical_speed_kmh"]
+    assert abs(on["critical_speed_kmh"][1] - rows[1]["critical_speed_kmh"]) <= 0.01
+    assert on["verified"][1].startswith("continued: Newton from the neighbour's")
+    # A sweep stays off by default (short and coarse: the report's studies).
+    assert set(studies.sweep("conicity", [0.02, 0.03], n_cars=3, n_jobs=1)["obtained"]) \
+        == {"direct"}
 
 
-def test_a_wrong_seed_is_caught_and_falls_back():
-    # Two neighbours of the goal-4 map (10 cars) across a mode switch: truck11.ws1.y
-    # (286.29 km/h) and truck8.y (284.71 km/h). Newton from the first follows the
-    # truck11 branch to a later crossing at the second; the certificate refuses it.
-    con = np.linspace(0.02, 0.06, 50)[25]
-    cj = np.linspace(0.25, 2.0, 50)[[9, 8]] * C_JTM
-    calls = [{"conicity": con, "c_jtm": c, "c_jtf": c} for c in cj]
-    point = functools.partial(studies.critical_point)
-    rows = cont.run_strip(calls, point, functools.partial(cont.point_model), vmin_kmh=20.0,
-                          vmax_kmh=600.0, method="auto", opts=cont.ContinuationOptions())
-    ref = point(calls[1])
+# Two neighbours of the goal-4 map (10 cars) across a mode switch: truck11.ws1.y
+# (286.29 km/h) and truck8.y (284.71 km/h). Newton from the first follows the truck11
+# branch (from its null vectors) to a later crossing at the second, 285.189 km/h, where
+# truck8.y is unstable.
+_SWITCH = [{"conicity": np.linspace(0.02, 0.06, 50)[25], "c_jtm": c, "c_jtf": c}
+           for c in np.linspace(0.25, 2.0, 50)[[9, 8]] * C_JTM]
+
+
+def _strip(calls, **opts):
+    return cont.run_strip(calls, studies.critical_point, cont.point_model, vmin_kmh=20.0,
+                          vmax_kmh=600.0, method="auto", opts=cont.ContinuationOptions(**opts))
+
+
+def test_a_mode_switch_is_caught_and_the_earlier_crossing_continued():
+    rows = _strip(_SWITCH)
+    ref = studies.critical_point(_SWITCH[1])
     assert rows[0]["obtained"] == "direct"
+    assert rows[1]["obtained"] == "continued"
+    # the window verification refused the followed branch and continued the unstable one
+    assert "285.189 km/h refused" in rows[1]["verified"]
+    assert "(2 full solves;" in rows[1]["verified"]
+    assert abs(rows[1]["critical_speed_kmh"] - ref["critical_speed_kmh"]) <= 0.01
+    assert rows[1]["largest_element"] == ref["largest_element"] == "truck8.y"
+    assert rows[0]["largest_element"] != "truck8.y"
+
+
+def test_a_refused_crossing_without_retries_falls_back():
+    rows = _strip(_SWITCH, retries=0)
+    ref = studies.critical_point(_SWITCH[1])
+    assert rows[1]["obtained"] == "fallback"
+    assert "window verification refused the continued crossing 285.189" in rows[1]["notes"][-1]
+    assert rows[1]["critical_speed_kmh"] == ref["critical_speed_kmh"]
+    assert rows[1]["largest_element"] == ref["largest_element"]
+
+
+def test_the_scan_certificate_refuses_a_wrong_branch():
+    rows = _strip(_SWITCH, verify="scan", span_kmh=240.0)
+    ref = studies.critical_point(_SWITCH[1])
     assert rows[1]["obtained"] == "fallback"
     assert "certificate refused" in rows[1]["notes"][-1]
     assert rows[1]["critical_speed_kmh"] == ref["critical_speed_kmh"]
-    assert rows[1]["largest_element"] == ref["largest_element"] != rows[0]["largest_element"]
 
 
-def test_a_good_seed_is_continued_and_certified():
+@pytest.mark.parametrize("verify", ["window", "scan"])
+def test_a_good_seed_is_continued_and_verified(verify):
     con = np.linspace(0.02, 0.06, 50)[25]
     cj = np.linspace(0.25, 2.0, 50)[[10, 9]] * C_JTM
     calls = [{"conicity": con, "c_jtm": c, "c_jtf": c} for c in cj]
-    point = functools.partial(studies.critical_point)
-    rows = cont.run_strip(calls, point, functools.partial(cont.point_model), vmin_kmh=20.0,
-                          vmax_kmh=600.0, method="auto", opts=cont.ContinuationOptions())
-    ref = point(calls[1])
+    rows = _strip(calls, verify=verify)
+    ref = studies.critical_point(calls[1])
     assert rows[1]["obtained"] == "continued"
     assert rows[1]["method"] == "track"
-    assert "certified stable on 20-" in rows[1]["notes"][-1]
+    assert rows[1]["verified"] == rows[1]["notes"][-1]
+    expected = ("window-verified: all 196 eigenvalues stable 0.005 km/h below the crossing "
+                "(1 full solve)" if verify == "window"
+                else "certified stable on 20-")
+    assert expected in rows[1]["verified"]
     assert abs(rows[1]["critical_speed_kmh"] - ref["critical_speed_kmh"]) <= 0.01
     assert rows[1]["largest_element"] == ref["largest_element"]
     assert rows[1]["outcome"] == ref["outcome"] == "critical"
+
+
+def test_the_neighbours_null_vectors_keep_newton_on_its_branch():
+    # Goal-4 map, conicity 0.0282, c_jtm steps 10 -> 11: ~10 band members within 0.1 Hz.
+    # From a random vector Newton goes to a later member (305.70 km/h) whether seeded at the
+    # neighbour's point or 3 km/h below it; from the neighbour's vectors to the first
+    # crossing, the dense search's 302.334 km/h.
+    con = np.linspace(0.02, 0.06, 50)[10]
+    calls = [{"conicity": con, "c_jtm": c, "c_jtf": c}
+             for c in np.linspace(0.25, 2.0, 50)[[10, 11]] * C_JTM]
+    ref = [studies.critical_point(c) for c in calls]
+    m0, m1 = (cont.point_model(c) for c in calls)
+    t0 = track_critical_speed(m0, ref[0]["critical_speed_kmh"], ref[0]["frequency_hz"])
+    assert abs(t0.speed_kmh - ref[0]["critical_speed_kmh"]) <= 1e-3
+    warm = track_critical_speed(m1, t0.speed_kmh, t0.frequency_hz, start=t0)
+    cold = track_critical_speed(m1, t0.speed_kmh, t0.frequency_hz)
+    assert abs(warm.speed_kmh - ref[1]["critical_speed_kmh"]) <= 1e-3
+    assert cold.speed_kmh > ref[1]["critical_speed_kmh"] + 3.0
+    assert warm.iterations <= 4
+    # vectors of another size (another consist) are not used: a cold start, which converges
+    other = track_critical_speed(cont.point_model(calls[1], n_cars=3), 320.0, 1.6, start=t0)
+    assert other.converged
+
+
+def test_the_map_table_says_how_each_point_was_verified(maps):
+    _, cont_map = maps
+    for got, verified in zip(cont_map["obtained"], cont_map["verified"], strict=True):
+        assert (verified.startswith("continued: ") and "window-verified" in verified) \
+            if got == "continued" else verified == ""
 
 
 def test_serpentine_steps_are_grid_neighbours():
@@ -109,17 +176,23 @@ def test_serpentine_steps_are_grid_neighbours():
 
 def test_strips_cover_the_order():
     order = list(range(103))
-    for n_jobs in (1, 2, 8):
-        pieces = cont.strips(order, n_jobs)
-        assert [i for s in pieces for i in s] == order
-        assert max(map(len, pieces)) <= cont.MAX_STRIP
-    assert len(cont.strips(order, 1, strip=10)) == 11
+    pieces = cont.strips(order)
+    assert [i for s in pieces for i in s] == order
+    assert cont.MIN_STRIP <= max(map(len, pieces)) <= cont.MAX_STRIP
+    assert len(pieces) == cont.STRIPS
+    big = cont.strips(range(10000))
+    assert max(map(len, big)) == cont.MAX_STRIP and len(big) == 40
+    assert len(cont.strips(order, strip=10)) == 11
 
 
 @pytest.mark.parametrize("value, match", [
     ("yes", "continuation must be"),
     ({"span": 60}, "unknown continuation option"),
     ({"span_kmh": -1.0}, "span_kmh must be a finite number > 0"),
+    ({"verify": "full"}, "continuation verify must be one of"),
+    ({"retries": -1}, "retries must be an integer >= 0"),
+    ({"retries": 1.5}, "retries must be an integer >= 0"),
+    ({"warm": "yes"}, "warm must be True or False"),
     ({"radius_kmh": float("nan")}, "radius_kmh must be"),
     ({"seed_below_kmh": -2.0}, "seed_below_kmh must be a finite number >= 0"),
     ({"strip": 0}, "strip must be an integer"),

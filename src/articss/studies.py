@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .parallel import default_jobs, run
+from .parallel import run
 from .parameters import Parameters, load_parameters
 
 __all__ = ["StudyTable", "sweep", "grid", "critical_point", "OUTCOMES", "outcome_of"]
@@ -282,8 +282,7 @@ def _run(points: list[dict], n_jobs, progress, backend, continuation=False, shap
     if opts is None:
         return [{**r, "obtained": "direct"} for r in run(
             point, points, n_jobs=n_jobs, progress=progress, backend=backend)]
-    pieces = cont.strips(cont.serpentine(shape or (len(points),)),
-                         n_jobs or default_jobs(len(points)), opts.strip)
+    pieces = cont.strips(cont.serpentine(shape or (len(points),)), opts.strip)
     build = functools.partial(cont.point_model, **{k: kw[k] for k in (
         "n_cars", "model", "params", "blocks", "options")})
     strip = functools.partial(cont.run_strip, point=point, build=build, opts=opts,
@@ -300,9 +299,11 @@ def _run(points: list[dict], n_jobs, progress, backend, continuation=False, shap
 
 
 def _with_obtained(table: StudyTable, results: list[dict]) -> StudyTable:
-    """``table`` with the ``obtained`` column (:data:`articss.continuation.OBTAINED`)."""
+    """``table`` with the ``obtained`` (:data:`articss.continuation.OBTAINED`) and
+    ``verified`` columns."""
     return StudyTable({**table.columns, "obtained": np.array(
-        [r.get("obtained", "direct") for r in results])}, table.keys)
+        [r.get("obtained", "direct") for r in results]), "verified": np.array(
+        [r.get("verified") or "" for r in results])}, table.keys)
 
 
 def _table(keys: Sequence[str], points: list[dict], results: list[dict]) -> StudyTable:
@@ -379,9 +380,11 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
         ``plant(model)``: what is searched at each point instead of its lateral model (e.g. a
         loop closed with python-control), see :func:`critical_point`.
     continuation : None, bool or Mapping
-        Continue each point's crossing from its neighbour's and certify it, as
-        :func:`grid` (default False: every point by its ordinary search). The
-        ``obtained`` column says how each point was obtained.
+        Continue each point's crossing from its neighbour's and verify it, as :func:`grid`.
+        Default False here (every point by its ordinary search): a sweep is short, often
+        coarse (the report's studies: 5-10 values), and continuation pays on long maps of
+        fine steps; ``None`` or True switch it on. The ``obtained`` and ``verified``
+        columns say how each point was obtained and verified.
 
     Returns
     -------
@@ -409,7 +412,7 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
          options: Mapping | None = None, linked: Mapping[str, str] | None = None,
          method: str = "auto", step_kmh: float | None = None,
          full_search: bool = False, plant: Callable | None = None,
-         continuation=False) -> StudyTable:
+         continuation=None) -> StudyTable:
     """Critical speed over the Cartesian product of several parameter axes.
 
     Parameters
@@ -429,23 +432,28 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
         As :func:`sweep`.
     plant : callable, optional
         As :func:`sweep`.
-    continuation : bool, None or Mapping
-        ``False`` (default): every point by its ordinary search (the dense default's
-        guarantee). ``True``: the points are visited in serpentine order in strips, one
-        strip per parallel task, each point's crossing continued from its neighbour's
-        ``(omega, V)`` by Newton and certified by the dense search with step ``span_kmh``
-        (240 km/h by default) below it, falling back to the ordinary search on any doubt
-        (:mod:`articss.continuation`); an error where it cannot apply (it needs method
-        ``"auto"`` resolving to the dense search, or ``"dense"``, and
-        ``full_search=False``). ``None``: on where it applies. A mapping: on, with
-        :class:`articss.continuation.ContinuationOptions` fields. Measured on the goal-4
-        map it is no faster than ``step_kmh=240`` alone (``docs/performance.md``).
+    continuation : None, bool or Mapping
+        ``None`` (default): on where it applies (method ``"auto"`` resolving to the dense
+        search, or ``"dense"``; ``full_search=False``; no ``plant``), off otherwise. On, the
+        points are visited in serpentine order in strips (one strip per parallel task, its
+        first point by the ordinary search); each further point's crossing is continued
+        from its neighbour's ``(omega, V)`` and null vectors by Newton and *window-verified*
+        (all eigenvalues stable 0.005 km/h below it, one full solve), falling back to the
+        ordinary search on any doubt (:mod:`articss.continuation`, its guarantee there).
+        ``False``: every point by its ordinary search (the dense default's guarantee at
+        every point). ``True``: on, and an error where it cannot apply. A mapping: on, with
+        :class:`articss.continuation.ContinuationOptions` fields (``{"verify": "scan"}``:
+        the dense default's certificate below each continued crossing). Measured on the
+        goal-4 map (50 x 50, 10 cars, 2 cores): 17.8-21.0 s against 105.8-110.2 s for
+        ``False`` (5.0-6.0x in the same run), every point equal to it
+        (``docs/performance.md``).
 
     Returns
     -------
     StudyTable
         Use ``.grid()`` for the map as an array. The ``obtained`` column says how each point
-        was obtained (:data:`articss.continuation.OBTAINED`).
+        was obtained (:data:`articss.continuation.OBTAINED`), ``verified`` what was verified
+        for a continued point (empty for a point of the ordinary search).
     """
     keys = list(axes)
     if not keys:
