@@ -106,6 +106,7 @@ def test_a_refused_crossing_without_retries_falls_back():
     ref = studies.critical_point(_SWITCH[1])
     assert rows[1]["obtained"] == "fallback"
     assert "window verification refused the continued crossing 285.189" in rows[1]["notes"][-1]
+    assert rows[1]["notes"][-1] in rows[1]["verified"]
     assert rows[1]["critical_speed_kmh"] == ref["critical_speed_kmh"]
     assert rows[1]["largest_element"] == ref["largest_element"]
 
@@ -162,8 +163,12 @@ def test_the_neighbours_null_vectors_keep_newton_on_its_branch():
 def test_the_map_table_says_how_each_point_was_verified(maps):
     _, cont_map = maps
     for got, verified in zip(cont_map["obtained"], cont_map["verified"], strict=True):
-        assert (verified.startswith("continued: ") and "window-verified" in verified) \
-            if got == "continued" else verified == ""
+        if got == "continued":
+            assert verified.startswith("continued: ") and "window-verified" in verified
+        elif got == "fallback":
+            assert verified.startswith("not continued (continuation: ")
+        else:
+            assert verified == ""
 
 
 def test_serpentine_steps_are_grid_neighbours():

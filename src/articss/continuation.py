@@ -31,9 +31,10 @@ is continued from its predecessor:
 Any doubt -- Newton not converged or outside its radius, a stabilising crossing, a crossing
 outside ``(vmin, vmax]``, a verification that still fails -- falls back to the point's
 ordinary search (the dense default), and the row says so (``obtained="fallback"``, the
-reason the last of its ``notes``). A point whose neighbour has no crossing to continue
-(stable throughout, unstable at ``vmin``) and a strip's first point run the ordinary search
-(``obtained="direct"``). A continued row's ``verified`` says what was run.
+reason in its ``verified`` and the last of its ``notes``). A point whose neighbour has no
+crossing to continue (stable throughout, unstable at ``vmin``) and a strip's first point run
+the ordinary search (``obtained="direct"``). A continued row's ``verified`` says what was
+run.
 
 Guarantee
 ---------
@@ -449,7 +450,8 @@ def run_strip(calls: Sequence[Mapping], point: Callable[[Mapping], dict],
     -------
     list of dict
         One :func:`articss.studies.critical_point` row per point with an ``obtained`` entry
-        (:data:`OBTAINED`); the reason of a fallback is the last of its ``notes``.
+        (:data:`OBTAINED`); a continued or fallback row also has ``verified`` (what was
+        verified, or why the point was not continued; also the last of its ``notes``).
     """
     from .tracking import track_critical_speed
 
@@ -467,9 +469,9 @@ def run_strip(calls: Sequence[Mapping], point: Callable[[Mapping], dict],
             if got is None:
                 row = {**row, "obtained": "direct"}
             else:
-                row = {**row, "obtained": "fallback",
-                       "notes": [*row["notes"], f"continuation: {got}; the ordinary search "
-                                                "gave this point"]}
+                why = f"continuation: {got}; the ordinary search gave this point"
+                row = {**row, "obtained": "fallback", "notes": [*row["notes"], why],
+                       "verified": f"not continued ({why})"}
             if row["outcome"] == "critical" and opts.warm:
                 # The null vectors of this point's crossing, for the next point: Newton from
                 # the crossing itself (2 steps); kept only if it is that crossing.

@@ -453,7 +453,8 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
     StudyTable
         Use ``.grid()`` for the map as an array. The ``obtained`` column says how each point
         was obtained (:data:`articss.continuation.OBTAINED`), ``verified`` what was verified
-        for a continued point (empty for a point of the ordinary search).
+        for a continued point and why a ``"fallback"`` point was not continued (empty for a
+        ``"direct"`` point: its own search).
     """
     keys = list(axes)
     if not keys:
