@@ -2,8 +2,8 @@
 
 Map: conicity x yaw damping ``c_jtm`` (``c_jtf`` linked to it). Three ways, in one run:
 
-* the dense default at every point (``studies.grid(..., continuation=False)``: each point's
-  own dense search, samples every 60 km/h from 20 km/h with the hidden-crossing guard), the
+* the default call ``studies.grid(...)``: the dense default at every point (each point's own
+  dense search, samples every 60 km/h from 20 km/h with the hidden-crossing guard), the
   baseline of the map's ratio; and, as the historical baseline, the original fixed-grid
   search (``method="scan"``) timed on a sample of points and scaled to the map size (running
   it in full would take ~10x longer), with the agreement of the sampled points (0.05 km/h
@@ -12,9 +12,10 @@ Map: conicity x yaw damping ``c_jtm`` (``c_jtf`` linked to it). Three ways, in o
   window grown in proportion; the hidden-crossing guard then assumes concave or convex
   branches over up to 240 km/h instead of 60), compared with the dense default point by
   point (0.01 km/h, same stable points);
-* the default call ``studies.grid(...)``: continuation (each point's crossing by Newton from
-  its serpentine neighbour's ``(omega, V)`` and null vectors, window-verified by one full
-  eigenvalue solve just below it, dense default on any doubt; ``articss.continuation``),
+* ``continuation=True`` (opt-in: each point's crossing by Newton from its serpentine
+  neighbour's ``(omega, V)`` and null vectors, window-verified by one full eigenvalue solve
+  just below it, dense default on any doubt; ``articss.continuation``; its verification
+  cannot see an instability window born between neighbours, which this map does not have),
   compared with the dense default map point by point: max |diff| (0.01 km/h), outcome
   classes and the critical mode's largest element identical; its time against the dense
   default map and the ``step_kmh=240`` map of the same run; the count of continued /
@@ -66,15 +67,17 @@ def compare_continued(table, cont, t_map, t_long, t_cont, n_pts, quick) -> bool:
     obtained = {k: int(np.sum(cont["obtained"] == k)) for k in ("continued", "fallback",
                                                                  "direct")}
     good = same_nan and dmax <= 0.01 and outcome == 0 and where == 0
-    print(f"map {int(round(n_pts ** 0.5))}x{int(round(n_pts ** 0.5))}, default call "
-          f"(continuation): {t_cont:.1f} s ({t_cont / n_pts * 1e3:.1f} ms per point); dense "
+    print(f"map {int(round(n_pts ** 0.5))}x{int(round(n_pts ** 0.5))} with "
+          f"continuation=True: {t_cont:.1f} s ({t_cont / n_pts * 1e3:.1f} ms per point); dense "
           f"default map of this run {t_map:.1f} s: ratio {t_map / t_cont:.2f}x; "
           f"step_kmh={LONG_STEP:.0f} map "
           f"{t_long:.1f} s: ratio {t_long / t_cont:.2f}x; points {obtained}; agreement with "
           f"the dense default map: max |dV| {dmax:.2e} km/h, outcome mismatches {outcome}, "
           f"critical-mode location mismatches {where}, same stable points {same_nan} "
           f"{'OK' if good else 'FAIL'}"
-          + ("" if quick else f"; target < 20 s: {'met' if t_cont < 20 else 'not met'}"))
+          + ("" if quick else f"; target < 20 s: {'met' if t_cont < 20 else 'not met'} with "
+                              "continuation=True (opt-in; the default map is the dense search "
+                              f"at every point, {t_map:.1f} s)"))
     return good
 
 
@@ -84,7 +87,7 @@ def main() -> int:
     args = p.parse_args()
     size = 3 if args.quick else args.size
     print(machine())
-    t_map, table = run(size, continuation=False)
+    t_map, table = run(size)
     # Baseline on a sample of the map (a diagonal), serial, original search.
     sample = 3 if args.quick else 6
     idx = np.linspace(0, size - 1, sample).round().astype(int)
@@ -117,10 +120,10 @@ def main() -> int:
     else:
         t_base = t_pt * n_pts
         print(f"map {size}x{size} ({n_pts} points): baseline (scan, serial, extrapolated from "
-              f"{sample} points) {t_base:.0f} s, dense default at every point "
-              f"(continuation=False) {t_map:.1f} s ({t_map / n_pts * 1e3:.1f} ms per point), "
+              f"{sample} points) {t_base:.0f} s, default (dense search at every point) "
+              f"{t_map:.1f} s ({t_map / n_pts * 1e3:.1f} ms per point), "
               f"ratio {t_base / t_map:.1f}x; {agree}")
-    t_long, long_table = run(size, step_kmh=LONG_STEP, continuation=False)
+    t_long, long_table = run(size, step_kmh=LONG_STEP)
     g0, g1 = table.grid(), long_table.grid()
     same_nan = bool(np.array_equal(np.isnan(g0), np.isnan(g1)))
     dmax = float(np.nanmax(np.abs(g1 - g0))) if np.isfinite(g0).any() else 0.0
@@ -129,7 +132,7 @@ def main() -> int:
     print(f"map {size}x{size} with step_kmh={LONG_STEP:.0f}: {t_long:.1f} s "
           f"({t_long / n_pts * 1e3:.1f} ms per point), max |diff| to the dense default map "
           f"{dmax:.2e} km/h, same stable points: {same_nan} {'OK' if good else 'FAIL'}")
-    t_cont, cont = run(size)
+    t_cont, cont = run(size, continuation=True)
     ok &= compare_continued(table, cont, t_map, t_long, t_cont, n_pts, args.quick)
     try:
         import joblib

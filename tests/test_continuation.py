@@ -63,16 +63,45 @@ def test_continuation_off_is_the_old_path(maps):
     off = studies.grid(axes, n_cars=3, n_jobs=1, continuation=False)
     assert set(off["obtained"]) == {"direct"}
     assert list(off["critical_speed_kmh"]) == [r["critical_speed_kmh"] for r in rows]
-    # The default of a map is on where it applies: the first point by the ordinary search,
-    # the second continued, equal to its ordinary search to the tolerance.
-    on = studies.grid(axes, n_cars=3, n_jobs=1)
+    # the default of a map and of a sweep is off
+    assert set(studies.grid(axes, n_cars=3, n_jobs=1)["obtained"]) == {"direct"}
+    assert set(studies.sweep("conicity", [0.02, 0.021], n_cars=3, n_jobs=1)["obtained"]) \
+        == {"direct"}
+    # on: the first point by the ordinary search, the second continued, equal to its
+    # ordinary search to the tolerance
+    on = studies.grid(axes, n_cars=3, n_jobs=1, continuation=True)
     assert list(on["obtained"]) == ["direct", "continued"]
     assert on["critical_speed_kmh"][0] == rows[0]["critical_speed_kmh"]
     assert abs(on["critical_speed_kmh"][1] - rows[1]["critical_speed_kmh"]) <= 0.01
     assert on["verified"][1].startswith("continued: Newton from the neighbour's")
-    # A sweep stays off by default (short and coarse: the report's studies).
-    assert set(studies.sweep("conicity", [0.02, 0.03], n_cars=3, n_jobs=1)["obtained"]) \
-        == {"direct"}
+    assert "not excluded: an instability window wholly below" in on["verified"][1]
+
+
+def test_the_window_verification_cannot_see_a_window_born_between_neighbours():
+    # Why continuation is off by default (module docstring, "Guarantee"). Low secondary
+    # lateral damping (5 cars, conicity 0.0233): at c_sy = 0.0667 of the baseline the
+    # model has no instability below the hunting crossing (339.8 km/h); at 0.05 a car-body
+    # mode is unstable from 114.7 km/h. Continued from the first, the window verification
+    # (stable 0.005 km/h below ~339.9) accepts the hunting crossing; the dense certificate
+    # (verify="scan") and the dense default find the window.
+    c_sy = load_parameters()["c_sy"]
+    calls = [{"conicity": np.linspace(0.015, 0.04, 10)[3], "c_sy": f * c_sy}
+             for f in np.linspace(0.0, 0.15, 10)[[4, 3]]]
+    ref = [studies.critical_point(c, n_cars=5) for c in calls]
+    assert ref[0]["critical_speed_kmh"] > 330.0 and ref[1]["critical_speed_kmh"] < 120.0
+
+    def strip(**opts):
+        return cont.run_strip(calls, lambda c: studies.critical_point(c, n_cars=5),
+                              lambda c: cont.point_model(c, n_cars=5), vmin_kmh=20.0,
+                              vmax_kmh=600.0, method="auto",
+                              opts=cont.ContinuationOptions(**opts))
+    window = strip()
+    assert window[1]["obtained"] == "continued"
+    assert window[1]["critical_speed_kmh"] > 330.0  # the blind spot, as documented
+    assert "not excluded: an instability window wholly below" in window[1]["verified"]
+    scan = strip(verify="scan")
+    assert scan[1]["obtained"] == "fallback"
+    assert scan[1]["critical_speed_kmh"] == ref[1]["critical_speed_kmh"]
 
 
 # Two neighbours of the goal-4 map (10 cars) across a mode switch: truck11.ws1.y

@@ -52,6 +52,15 @@ verification adds the assumption that no window is born between neighbours. ``{"
 "scan"}`` removes that assumption (the dense default's standard at every point, at its
 cost); ``continuation=False`` gives the dense default's own search at every point.
 
+Measured, the blind spot is real: on a conicity x ``c_sy`` map (conicity 0.015-0.04, secondary
+lateral damping 0-0.15 of the baseline, 5 cars, 10 x 10) low damping gives a car-body
+instability window from ~100 km/h below the hunting crossing; where the window opens between
+neighbours, 7 of 100 continued points reported the hunting crossing (up to 233 km/h too
+high) where the dense default finds the window (``tests/test_continuation.py``). That is why
+studies leave continuation off by default (``continuation=False``) and why every continued
+row's ``verified`` names what was not excluded; ``{"verify": "scan"}`` gets those points
+right, at the dense search's cost.
+
 Measured on the goal-4 map (``docs/performance.md``, ``benchmarks/bench_parameter_map.py``):
 2490 of 2500 points continued, 10 strip starts, no fallback; every point equal to the dense
 default map (max |dV| 3.6e-5 km/h, identical outcomes and critical-mode locations); 17.8-21.0
@@ -161,10 +170,10 @@ def continuation_options(continuation, method: str, full_search: bool, plant=Non
     Parameters
     ----------
     continuation : None, bool or Mapping
-        ``None`` (default): on where it applies (``method`` ``"auto"`` or ``"dense"``,
+        ``None``: on where it applies (``method`` ``"auto"`` or ``"dense"``,
         ``full_search=False``), off otherwise. ``True``: on, and an error where it cannot
-        apply. ``False``: off (every point by its ordinary search). A Mapping: on, with
-        :class:`ContinuationOptions` fields.
+        apply. ``False`` (the studies' default): off (every point by its ordinary search).
+        A Mapping: on, with :class:`ContinuationOptions` fields.
     method : str
         The study's critical-speed method.
     full_search : bool
@@ -416,7 +425,8 @@ def _continue(model, prev: Mapping, start, vmin_kmh: float, vmax_kmh: float,
                     f"{_TOL_KMH / 2:g} km/h below the crossing ({solves} full solve"
                     + ("s" if solves > 1 else "")
                     + (f"; {'; '.join(tries)}, then the unstable one continued" if tries
-                       else "") + ")")
+                       else "") + f"); not excluded: an instability window wholly below "
+                    f"{tr.speed_kmh - _TOL_KMH / 2:.3f} km/h opened since the neighbour")
     mode = mode_from_eigenpair(2j * np.pi * tr.frequency_hz, tr.mode_shape, tr.labels)
     v = float(tr.speed_kmh)
     res = CriticalSpeedResult(v, mode.frequency_hz, mode.damping_ratio, tr.largest_element,

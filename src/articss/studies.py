@@ -380,11 +380,10 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
         ``plant(model)``: what is searched at each point instead of its lateral model (e.g. a
         loop closed with python-control), see :func:`critical_point`.
     continuation : None, bool or Mapping
-        Continue each point's crossing from its neighbour's and verify it, as :func:`grid`.
-        Default False here (every point by its ordinary search): a sweep is short, often
-        coarse (the report's studies: 5-10 values), and continuation pays on long maps of
-        fine steps; ``None`` or True switch it on. The ``obtained`` and ``verified``
-        columns say how each point was obtained and verified.
+        Continue each point's crossing from its neighbour's and verify it, as :func:`grid`
+        (default False: every point by its ordinary search; read :func:`grid` on what the
+        window verification cannot see). The ``obtained`` and ``verified`` columns say how
+        each point was obtained and verified.
 
     Returns
     -------
@@ -412,7 +411,7 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
          options: Mapping | None = None, linked: Mapping[str, str] | None = None,
          method: str = "auto", step_kmh: float | None = None,
          full_search: bool = False, plant: Callable | None = None,
-         continuation=None) -> StudyTable:
+         continuation=False) -> StudyTable:
     """Critical speed over the Cartesian product of several parameter axes.
 
     Parameters
@@ -432,20 +431,26 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
         As :func:`sweep`.
     plant : callable, optional
         As :func:`sweep`.
-    continuation : None, bool or Mapping
-        ``None`` (default): on where it applies (method ``"auto"`` resolving to the dense
-        search, or ``"dense"``; ``full_search=False``; no ``plant``), off otherwise. On, the
-        points are visited in serpentine order in strips (one strip per parallel task, its
-        first point by the ordinary search); each further point's crossing is continued
-        from its neighbour's ``(omega, V)`` and null vectors by Newton and *window-verified*
-        (all eigenvalues stable 0.005 km/h below it, one full solve), falling back to the
-        ordinary search on any doubt (:mod:`articss.continuation`, its guarantee there).
-        ``False``: every point by its ordinary search (the dense default's guarantee at
-        every point). ``True``: on, and an error where it cannot apply. A mapping: on, with
+    continuation : bool, None or Mapping
+        ``False`` (default): every point by its ordinary search (the dense default's
+        guarantee at every point). ``True``: the points are visited in serpentine order in
+        strips (one strip per parallel task, its first point by the ordinary search); each
+        further point's crossing is continued from its neighbour's ``(omega, V)`` and null
+        vectors by Newton and *window-verified* (all eigenvalues stable 0.005 km/h below it,
+        one full solve), falling back to the ordinary search on any doubt
+        (:mod:`articss.continuation`); an error where it cannot apply (method ``"auto"``
+        resolving to the dense search, or ``"dense"``; ``full_search=False``; no ``plant``).
+        ``None``: on where it applies. A mapping: on, with
         :class:`articss.continuation.ContinuationOptions` fields (``{"verify": "scan"}``:
-        the dense default's certificate below each continued crossing). Measured on the
-        goal-4 map (50 x 50, 10 cars, 2 cores): 17.8-21.0 s against 105.8-110.2 s for
-        ``False`` (5.0-6.0x in the same run), every point equal to it
+        the dense default's certificate below each continued crossing, at its cost).
+        **The window verification cannot see an instability window wholly below the
+        crossing that opens between two grid neighbours**: measured on a conicity x
+        ``c_sy`` map (low secondary lateral damping, 5 cars), 7 of 100 points reported the
+        hunting crossing ~330 km/h where the dense default finds a car-body instability
+        from ~100 km/h. Use it where no such window can occur (``full_search=True`` on a
+        few points shows them); the ``verified`` column of every continued point says so.
+        On the goal-4 map (50 x 50, 10 cars, 2 cores, no windows) it took 17.8-21.0 s
+        against 105.8-110.2 s (5.0-6.0x in the same run), every point equal
         (``docs/performance.md``).
 
     Returns
