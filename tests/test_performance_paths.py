@@ -221,6 +221,24 @@ def test_long_step_still_finds_the_narrow_window():
     assert lo == pytest.approx(101.0, abs=0.02) and hi == pytest.approx(105.0, abs=0.02)
 
 
+def test_long_step_misses_a_car_body_window_that_the_default_finds():
+    # The limit of the long step's guard (it assumes each branch concave or convex over
+    # 240 km/h): low secondary lateral damping (5 cars, conicity 0.0233, c_sy 0.05 of the
+    # baseline) has a car-body instability from 114.74 km/h that re-stabilises below the
+    # hunting crossing (339.86). The default (60 km/h) finds it, as do 10 km/h steps and the
+    # original fixed-grid scan; 240 km/h steps do not (12 of 100 points of that map,
+    # docs/performance.md). Pinned so that the documented limit stays true.
+    from articss.parameters import load_parameters
+
+    m = _model(5, conicity=0.015 + 3 * 0.025 / 9, c_sy=0.05 * load_parameters()["c_sy"])
+    default = critical_speed(m, method="dense", first_crossing_only=True)
+    fine = critical_speed(m, method="dense", step_kmh=10, first_crossing_only=True)
+    long = critical_speed(m, method="dense", step_kmh=240, first_crossing_only=True)
+    assert default.speed_kmh == pytest.approx(114.74, abs=0.01)
+    assert fine.speed_kmh == pytest.approx(default.speed_kmh, abs=0.01)
+    assert long.speed_kmh > 330.0
+
+
 @pytest.mark.parametrize("consist", [lambda: articss.articulated(30, "I"),
                                      lambda: articss.mixed(["conventional", 30, "conventional"])],
                          ids=["model-I-30", "mixed-30"])

@@ -297,6 +297,9 @@ def critical_speed(
         (1.5 1/s) grows in proportion, so the slope bound of the watch assumption stays
         0.025 1/s per km/h; what longer steps weaken is the hidden-crossing guard, which
         assumes each branch concave or convex over a step (``docs/performance.md``).
+        Measured: with 240 km/h the search misses the car-body instability windows
+        (~80-150 km/h, below the hunting crossing) of low secondary lateral damping at 12
+        of 100 points of a conicity x ``c_sy`` map that the default finds.
     progress : callable, optional
         Called with the fraction of the range scanned (0..1).
     method : {"auto", "dense", "sparse", "scan", "track"}

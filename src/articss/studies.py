@@ -203,7 +203,8 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
     step_kmh : float, optional
         Largest scan step, as :func:`articss.critical_speed` (default 60 km/h for the dense
         and sparse methods); longer steps are faster and rely longer on the guard's
-        concave/convex-branch assumption.
+        concave/convex-branch assumption (with 240 km/h it missed low-``c_sy`` car-body
+        instability windows that the default finds, ``docs/performance.md``).
     full_search : bool
         Search the whole range (every unstable range, re-stabilisation included); default
         False: stop at the first crossing (the same critical speed, faster).
