@@ -237,6 +237,15 @@ def test_long_step_misses_a_car_body_window_that_the_default_finds():
     assert default.speed_kmh == pytest.approx(114.74, abs=0.01)
     assert fine.speed_kmh == pytest.approx(default.speed_kmh, abs=0.01)
     assert long.speed_kmh > 330.0
+    # what the long step assumes travels with its result, and into a study's table
+    assert any(n.startswith("largest scan step 240 km/h") for n in long.notes)
+    assert not any("largest scan step" in n for n in default.notes)
+    from articss import studies
+
+    table = studies.grid({"conicity": [0.02]}, n_cars=2, n_jobs=1, step_kmh=240)
+    assert "largest scan step 240 km/h" in table["notes"][0]
+    assert "largest scan step" not in studies.grid({"conicity": [0.02]}, n_cars=2,
+                                                   n_jobs=1)["notes"][0]
 
 
 @pytest.mark.parametrize("consist", [lambda: articss.articulated(30, "I"),

@@ -411,7 +411,18 @@ def critical_speed(
                                first_crossing_only)
     if isinstance(engine, FirstOrderSpectrum):
         res = dataclasses.replace(res, notes=res.notes + (_first_order_note(model),))
+    if step_max > STEP_MAX:
+        res = dataclasses.replace(res, notes=res.notes + (_long_step_note(step_max),))
     return res
+
+
+def _long_step_note(step_max: float) -> str:
+    """What a scan step longer than the default assumes (it travels with the result)."""
+    return (f"largest scan step {step_max:g} km/h (default {STEP_MAX:g}): the hidden-crossing "
+            f"guard assumes every eigenvalue branch concave or convex over up to "
+            f"{step_max:g} km/h, so an instability window below the reported crossing can be "
+            "missed (measured: car-body windows of low secondary lateral damping at 240 km/h, "
+            "docs/performance.md)")
 
 
 def _first_order_note(model) -> str:

@@ -304,7 +304,8 @@ def _with_obtained(table: StudyTable, results: list[dict]) -> StudyTable:
     ``verified`` columns."""
     return StudyTable({**table.columns, "obtained": np.array(
         [r.get("obtained", "direct") for r in results]), "verified": np.array(
-        [r.get("verified") or "" for r in results])}, table.keys)
+        [r.get("verified") or "" for r in results]), "notes": np.array(
+        ["; ".join(r.get("notes") or ()) for r in results])}, table.keys)
 
 
 def _table(keys: Sequence[str], points: list[dict], results: list[dict]) -> StudyTable:
@@ -460,7 +461,8 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
         Use ``.grid()`` for the map as an array. The ``obtained`` column says how each point
         was obtained (:data:`articss.continuation.OBTAINED`), ``verified`` what was verified
         for a continued point and why a ``"fallback"`` point was not continued (empty for a
-        ``"direct"`` point: its own search).
+        ``"direct"`` point: its own search), ``notes`` the search's notes joined by ``"; "``
+        (e.g. what a ``step_kmh`` above 60 assumes).
     """
     keys = list(axes)
     if not keys:
