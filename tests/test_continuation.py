@@ -7,6 +7,8 @@ with the same outcome class and the same critical-mode location.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -184,6 +186,12 @@ def test_the_neighbours_null_vectors_keep_newton_on_its_branch():
     assert abs(warm.speed_kmh - ref[1]["critical_speed_kmh"]) <= 1e-3
     assert cold.speed_kmh > ref[1]["critical_speed_kmh"] + 3.0
     assert warm.iterations <= 4
+    with pytest.raises(TypeError, match="start must be a TrackingResult"):
+        track_critical_speed(m1, t0.speed_kmh, t0.frequency_hz, start=t0.null_vectors)
+    # a result without vectors (not converged) is a cold start
+    unconverged = dataclasses.replace(t0, null_vectors=None)
+    assert track_critical_speed(m1, t0.speed_kmh, t0.frequency_hz,
+                                start=unconverged).speed_kmh == cold.speed_kmh
     # vectors of another size (another consist) are not used: a cold start, which converges
     other = track_critical_speed(cont.point_model(calls[1], n_cars=3), 320.0, 1.6, start=t0)
     assert other.converged

@@ -299,7 +299,7 @@ def _run(points: list[dict], n_jobs, progress, backend, continuation=False, shap
 
 
 
-def _with_obtained(table: StudyTable, results: list[dict]) -> StudyTable:
+def _with_provenance(table: StudyTable, results: list[dict]) -> StudyTable:
     """``table`` with the ``obtained`` (:data:`articss.continuation.OBTAINED`) and
     ``verified`` columns."""
     return StudyTable({**table.columns, "obtained": np.array(
@@ -403,7 +403,7 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
                blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
                method=method, step_kmh=step_kmh, full_search=full_search, plant=plant,
                continuation=continuation)
-    return _with_obtained(_table([key, *linked], points, res), res)
+    return _with_provenance(_table([key, *linked], points, res), res)
 
 
 def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II",
@@ -484,4 +484,4 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
                blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
                method=method, step_kmh=step_kmh, full_search=full_search, plant=plant,
                continuation=continuation, shape=[len(axes[k]) for k in keys])
-    return _with_obtained(_table(keys, points, res), res)
+    return _with_provenance(_table(keys, points, res), res)

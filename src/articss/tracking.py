@@ -326,6 +326,9 @@ def track_critical_speed(model, seed_speed_kmh: float, seed_frequency_hz: float,
                       seed_frequency_hz), ("tol_kmh", tol_kmh), ("radius_kmh", radius_kmh)):
         if not np.isfinite(val) or val <= 0:
             raise ValueError(f"{name} must be finite and > 0, got {val!r}")
+    if start is not None and not isinstance(start, TrackingResult):
+        raise TypeError("start must be a TrackingResult of a neighbouring model (or None), "
+                        f"got {type(start).__name__}")
     mats = model.sparse_matrices()
     x = (dof_positions(model) if getattr(model, "consist", None) is not None
          else np.zeros(mats["M"].shape[0]))
