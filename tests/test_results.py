@@ -267,6 +267,7 @@ def results():
         contact_geometry,
         equivalent_conicity,
         hertz_contact,
+        linearise,
         parse_contact,
         standard_profile,
         static_loads,
@@ -281,6 +282,9 @@ def results():
         "articss.contact.hertz.HertzResult": hertz_contact(table, 75e3),
         "articss.contact.loads.StaticLoads": static_loads(c3),
         "articss.contact.spec.ContactSpec": parse_contact("S1002/60E1/40"),
+        "articss.contact.linearise.LinearisedContact": linearise(table, c3),
+        "articss.studies.hunting.HuntingResult": articss.studies.quasi_linear_hunting(
+            table, articss.ModelPoint(n_cars=2), [1.0, 3.0], n_jobs=1),
     })
     return out
 
