@@ -137,7 +137,7 @@ def profile_files(tmp_path_factory):
     (["modes", "--contact", "x.whl,60E1,40"], "nor an existing file"),
     (["sweep", "m_c", "--values", "2e4", "--contact", "S1002/60E1/40"], "sweep m_c with"),
     (["sweep", "conicity", "--values", "0.1", "--contact", "S1002/60E1/40"], "conicity"),
-    (["hunting", "--cars", "2"], "needs --contact"),
+    (["hunting", "--cars", "2"], "required: --contact"),
     (["hunting", "--contact", "S1002/60E1/40", "--amplitudes-mm", "1,6.9"],
      "largest amplitude on the tread is 6.61"),
     (["hunting", "--contact", "S1002/60E1/40", "--set", "truck.1.w_app=1e5"], "conflicts"),

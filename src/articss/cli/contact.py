@@ -23,6 +23,7 @@ import math
 import os
 
 from .common import (
+    CONICITY_METHODS,
     DENSE_MAX_CARS,
     UsageError,
     add_common_options,
@@ -318,8 +319,6 @@ def register(subparsers) -> None:
     subparsers : object
         What ``argparse.ArgumentParser.add_subparsers`` returned.
     """
-    from ..contact.conicity import METHODS
-
     p = subparsers.add_parser("contact", help="contact geometry, equivalent conicity, Hertz "
                               "and creep coefficients of a wheel-rail pair",
                               description="Contact geometry of a wheel-rail pair: equivalent "
@@ -348,7 +347,7 @@ def register(subparsers) -> None:
                    default=None, metavar="MM",
                    help="amplitude of the linearised parameters and creep coefficients, mm "
                         "(default: 3)")
-    p.add_argument("--method", choices=METHODS, default="en15302",
+    p.add_argument("--method", choices=CONICITY_METHODS, default="en15302",
                    help="equivalent-conicity method")
     p.add_argument("--wheel-load-kn", type=float_arg(1.0, 500.0, unit="kN"), default=None,
                    metavar="KN", help="one wheel load for Hertz and Kalker, kN (default: the "
@@ -368,7 +367,7 @@ def register(subparsers) -> None:
     add_common_options(p, max_cars=DENSE_MAX_CARS)
     add_speed_range(p)
     add_gyroscopic_option(p)
-    add_contact_options(p, amplitude=False)
+    add_contact_options(p, amplitude=False, required=True)
     p.add_argument("--amplitudes-mm", type=amplitudes_arg, default=None, metavar="A1,A2,...",
                    help="amplitudes, mm, below flange contact (default: 20 from 0.1 mm to "
                         "flange contact); beyond flange contact: exit 2")
