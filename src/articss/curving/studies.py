@@ -30,7 +30,7 @@ from ..plotting.curving import curving_sweep_plot
 from ..results import nonfinite_as_none, result_dict
 from ..studies.tradeoff import Tradeoff, pareto_front
 from .results import Y_OVER_Q_LIMIT
-from .steady import CurvingResult, check_curve, curve, curving_basis, min_radius_no_flange
+from .steady import check_curve, curve, curving_basis, min_radius_no_flange
 
 __all__ = ["CurvingSweep", "curving_sweep", "equivalent_conventional", "ConsistComparison",
            "compare_conventional", "CurvingTradeoff", "curving_tradeoff", "TRADEOFF_CURVE"]
