@@ -72,6 +72,59 @@ def test_full_sliding_gives_mu_n(pressure, flexibility, ellipse):
         assert np.hypot(out.fx_n, out.fy_n) == pytest.approx(MU * N, rel=1e-9)
 
 
+@pytest.mark.parametrize("pressure", ["parabolic", "elliptic"])
+@pytest.mark.parametrize("flexibility", ["separate", "weighted"])
+def test_traction_bound_caps_the_resultant_at_mu_n_and_spin_lowers_it(pressure, flexibility):
+    # the docstring's bound: |traction| <= mu p everywhere and the discrete p sums to N, so
+    # |(Fx, Fy)| <= mu N for any creepage; with spin the sliding directions vary over the
+    # ellipse and full sliding stays below mu N
+    a, b = ELLIPSES["a/b=0.5"]
+    xi, eta, phi = np.meshgrid(np.linspace(-0.02, 0.02, 7), np.linspace(-0.02, 0.02, 7),
+                               np.linspace(-20.0, 20.0, 7))
+    out = fastsim(a, b, N, xi, eta, phi, mu=MU, pressure=pressure, flexibility=flexibility)
+    assert np.max(np.hypot(out.fx_n, out.fy_n)) <= MU * N * (1 + 1e-12)
+    spin = fastsim(a, b, N, 0.0, 0.0, 50.0, mu=MU, pressure=pressure, flexibility=flexibility)
+    assert abs(spin.fy_n) < 0.9 * MU * N
+
+
+@pytest.mark.parametrize("ellipse", ["circle", "a/b=0.5", "a/b=2"])
+@pytest.mark.parametrize("kind", ["xi", "eta"])
+def test_small_creepage_relative_to_the_force_itself(ellipse, kind):
+    # relative errors where the mu N-normalised bounds above would hide them: creepages from
+    # 0.1 % to 10 % of the one at which the linear force reaches mu N (u = F_lin / mu N)
+    a, b = ELLIPSES[ellipse]
+    f = creep_coefficients(a, b)
+    comp = 0 if kind == "xi" else 1
+    u = np.array([0.001, 0.003, 0.01, 0.03, 0.1])
+    s = u * MU * N / (f.f33_n if kind == "xi" else f.f11_n)
+    creep = (s, 0 * s, 0 * s) if kind == "xi" else (0 * s, s, 0 * s)
+    kw = dict(normal_force_n=N, a_mm=a, b_mm=b, mu=MU)
+
+    def force(out):
+        return np.asarray(list(out)[comp])
+
+    lin = force(creep_forces(*creep, law="linear", **kw))
+    fs_p = force(fastsim(a, b, N, *creep, mu=MU))
+    fs_e = force(fastsim(a, b, N, *creep, mu=MU, pressure="elliptic"))
+    she = force(creep_forces(*creep, law="she", **kw))
+    pol = force(creep_forces(*creep, law="polach", **kw))
+    small = u <= 0.01
+    # Kalker linear: FASTSIM to its strip quadrature (+1/(2 ny^2) = 3.1e-4), SHE exactly by
+    # its cubic u - u^2/3 + u^3/27, Polach (k_A = k_S = 1: 2/pi (e/(1+e^2) + atan e),
+    # e = pi u/4 to first order) by -(2/3) e^2 = -0.411 u^2 up to O(u^4)
+    assert np.all(np.abs(fs_p[small] / lin[small] - 1) < 4e-4)
+    assert np.all(np.abs(fs_e / lin - 1) < 4e-4)  # the Hertz bound is not reached by u = 0.1
+    assert np.allclose(she / lin - 1, -u / 3 + u**2 / 27, rtol=1e-9, atol=1e-12)
+    assert np.allclose(pol / lin - 1, -(2 / 3) * (np.pi * u / 4) ** 2, rtol=0, atol=5e-5)
+    # each law against its FASTSIM variant (SHE: parabolic bound, Polach: elliptic), relative:
+    # measured at most 0.92 % (SHE, u = 0.03: the discrete strips start sliding later than the
+    # continuous theory) and 0.44 % (Polach, u = 0.1); bounds 1.2 % and 0.6 %
+    assert np.max(np.abs(she / fs_p - 1)) < 0.012
+    assert np.max(np.abs(pol / fs_e - 1)) < 0.006
+    # FASTSIM itself has left Kalker's line by u = 0.1 as SHE has (-3.25 % and -3.30 %)
+    assert fs_p[-1] / lin[-1] - 1 < -0.02
+
+
 def test_weighted_slides_in_the_creepage_direction_separate_does_not():
     a, b = ELLIPSES["a/b=0.5"]
     xi = eta = 0.05

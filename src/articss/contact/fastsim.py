@@ -78,13 +78,25 @@ def fastsim(a_mm, b_mm, normal_force_n, xi, eta, phi_per_m, *, mu,
         linear coefficients exactly but slides in the direction of ``(C11 xi, C22 eta)``
         rather than of the creepage; "weighted" slides in the creepage's direction.
     pressure : {"parabolic", "elliptic"}
-        Normal pressure of the traction bound ``mu p``.
+        Normal pressure ``p`` of the traction bound ``mu p``: parabolic ``2N/(pi a b) (1 -
+        x^2/a^2 - y^2/b^2)`` (the simplified theory's) or elliptic (Hertz's) ``3N/(2 pi a b)
+        sqrt(1 - x^2/a^2 - y^2/b^2)``.
 
     Returns
     -------
     CreepForces
         ``fx_n``, ``fy_n`` (N), ``mz_nm`` (N m), on the wheel (signs of the report's eq. 2-3);
         the broadcast shape of the inputs.
+
+    Notes
+    -----
+    Traction bound: at every element the tangential traction is at most ``mu p(x, y)``; where
+    the adhesion traction would exceed it, it slides at ``mu p`` in its own direction. The
+    discrete ``p`` is scaled to sum to ``N`` exactly, so ``|(Fx, Fy)| <= mu N`` for any
+    creepage, with equality at full sliding without spin (with spin the sliding directions
+    vary over the ellipse and the resultant stays below ``mu N``). Small creepage gives
+    Kalker's linear forces up to the strip quadrature, ``+1/(2 ny^2)`` for ``xi`` and ``eta``
+    (3.1e-4 at the default grid).
 
     See Also
     --------
