@@ -290,6 +290,32 @@ def test_laws_against_fastsim_pure_spin(ellipse):
     assert she[-1] > 0.99
 
 
+@pytest.mark.parametrize("ellipse, bounds", [("circle", ((0.35, 0.55), (0.55, 0.75))),
+                                            ("a/b=0.5", ((0.2, 0.35), (0.65, 0.85)))])
+def test_laws_depart_from_fastsim_under_combined_lateral_creepage_and_spin(ellipse, bounds):
+    # recorded, not a target: the agreement above (pure creepage, combined translation,
+    # pure spin) does not extend to lateral creepage with spin, the state of a tread near
+    # the flange root in a sharp curve. Over |eta| <= 3 and phi <= 3 saturation creepages,
+    # max |Fy_law - Fy_fastsim| / (mu N), measured: Polach against the elliptic-weighted
+    # variant 0.471 (circle) and 0.272 (a/b = 0.5), SHE against the parabolic-separate one
+    # 0.656 and 0.776 (SHE's lateral force saturates at mu N under spin). Its effect on
+    # curving (Y/Q at 600 m) is in docs/modelling.md.
+    a, b = ELLIPSES[ellipse]
+    f = creep_coefficients(a, b)
+    ue, up = np.meshgrid(np.linspace(-3, 3, 25), np.linspace(0, 3, 13))
+    eta, phi = ue * MU * N / f.f11_n, up * MU * N / f.f12_nm
+    kw = dict(normal_force_n=N, a_mm=a, b_mm=b, mu=MU)
+    ref_p = fastsim(a, b, N, 0 * eta, eta, phi, mu=MU)
+    ref_e = fastsim(a, b, N, 0 * eta, eta, phi, mu=MU, flexibility="weighted",
+                    pressure="elliptic")
+    pol = creep_forces(0 * eta, eta, phi, law="polach", **kw)
+    she = creep_forces(0 * eta, eta, phi, law="she", **kw)
+    d_pol = np.max(np.abs(pol.fy_n - ref_e.fy_n)) / (MU * N)
+    d_she = np.max(np.abs(she.fy_n - ref_p.fy_n)) / (MU * N)
+    assert bounds[0][0] < d_pol < bounds[0][1]
+    assert bounds[1][0] < d_she < bounds[1][1]
+
+
 @pytest.mark.parametrize("call, match", [
     (lambda: fastsim(6, 6, -1.0, 0.001, 0, 0, mu=MU), "normal_force_n must be > 0"),
     (lambda: fastsim(6, 6, N, float("nan"), 0, 0, mu=MU), "xi contains NaN"),
