@@ -11,6 +11,8 @@
 * :mod:`~articss.contact.loads`: static wheel and axle loads counted from the consist's masses;
 * :mod:`~articss.contact.linearise`: the lateral model's parameter keys of a pair at an
   amplitude (``linearise``: conicity, Gamma, Delta, creep coefficients and loads per truck).
+* :mod:`~articss.contact.wheelset`: the wheel-rail forces of one wheelset from its contact table
+  (vectorised: tread zones, two-point flange contact, normal loads, creep, Y/Q).
 
 Their figures are in :mod:`articss.plotting.contact` (``table.plot()``, ``result.plot()``).
 
@@ -66,6 +68,13 @@ from .profiles import (
     standard_profile,
 )
 from .spec import INCLINATIONS, ContactSpec, parse_contact
+from .wheelset import (
+    WheelsetContact,
+    WheelsetForces,
+    nadal_limit,
+    wheelset_contact,
+    wheelset_forces,
+)
 
 __all__ = ["Profile", "standard_profile", "read_profile", "mirror", "smooth",
            "STANDARD_PROFILES", "ContactTable", "contact_geometry", "ConicityResult",
@@ -78,4 +87,6 @@ __all__ = ["Profile", "standard_profile", "read_profile", "mirror", "smooth",
            "STANDARD_GRAVITY", "ContactSpec", "parse_contact", "INCLINATIONS",
            "LinearisedContact", "linearise", "linearise_amplitudes", "max_amplitude_mm",
            "mean_creep_coefficients",
-           "CONTACT_KEYS", "conical_wheel"]
+           "CONTACT_KEYS", "conical_wheel",
+           "WheelsetContact", "WheelsetForces", "wheelset_contact", "wheelset_forces",
+           "nadal_limit"]

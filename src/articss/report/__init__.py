@@ -50,6 +50,7 @@ from ..compat import moved_names
 from ..results import jsonable
 from .beyond import add_beyond_items, add_curving_arrangement_items
 from .contact_items import add_contact_items
+from .curving_contact_items import add_contact_curving_items
 from .lateral import add_lateral_items
 from .page import describe_element, render_page
 from .runner import Report, ReportError
@@ -235,6 +236,7 @@ def write_report(out_dir="articss-report", params=None, n_cars: int = 10, quick:
     add_beyond_items(r)
     add_curving_arrangement_items(r)
     add_contact_items(r)
+    add_contact_curving_items(r)
     r.run()
     elapsed = time.perf_counter() - t0
     index = out / "index.html"

@@ -231,7 +231,9 @@ def render_page(r, elapsed: float) -> str:
                        ("vertical", "Vertical response (report chapter 3)"),
                        ("beyond", "Beyond the report: lateral ride"),
                        ("curving-arrangement", "Beyond the report: curving and arrangement"),
-                       ("contact", "Beyond the report: real wheels and rails")):
+                       ("contact", "Beyond the report: real wheels and rails"),
+                       ("curving-contact", "Beyond the report: curving on real wheels and "
+                                           "rails")):
         items = [it for it in r.items if it.section == sec]
         body = "".join(f'<section class="item" id="{it.id}"><h3>{html.escape(it.title)}</h3>'
                        f"{it.body}</section>\n" for it in items)
