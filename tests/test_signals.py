@@ -285,3 +285,64 @@ def test_mode_component_accepts_both_label_forms():
     assert mode.component("truck1_ws1_y") == mode.component("truck1.ws1.y")
     with pytest.raises(ValueError, match="unknown coordinate"):
         mode.component("truck1.ws9.y")
+
+
+# ---------------------------------------------------------------------- results by signal name
+def test_results_by_output_are_keyed_by_signal_name(models):
+    from articss.design import lateral_ride_rms
+    from articss.ride.response import discrete_response, h2_rms, rms
+    from articss.ride.track import DiscreteIrregularity, track_spectrum
+    from articss.signals import SignalDict
+
+    lat, vm = models["lateral"], models["vertical"]
+    spec = track_spectrum("erri-low", "vertical")
+    outs = ["car1.z_acc", "car2.z_acc"]
+    got = {
+        "h2_rms": h2_rms(vm, V, spec, outs),
+        "rms": rms(vm, V, spec, outs, n_points=501),
+        "TimeResponse.rms": discrete_response(
+            vm, V, DiscreteIrregularity("cosine-bump", 0.01, 10.0, start=5.0),
+            np.arange(0.0, 2.0, 0.01), outs).rms(),
+        "lateral_ride_rms": lateral_ride_rms(lat, V, outputs=["car1.floor_y_acc"]),
+    }
+    for what, res in got.items():
+        assert isinstance(res, SignalDict), what
+        assert all(k.isidentifier() and "." not in k for k in res), (what, list(res))
+    assert list(got["h2_rms"]) == ["car1_z_acc", "car2_z_acc"]
+    # the exported system names its outputs the same way: results index it directly
+    G = vm.state_space(V, delay="pade", outputs=outs)
+    assert set(got["h2_rms"]) == set(G.output_labels)
+    # the former dotted keys read for one release
+    with pytest.warns(FutureWarning, match="signal name"):
+        assert got["h2_rms"]["car1.z_acc"] == got["h2_rms"]["car1_z_acc"]
+    with pytest.warns(FutureWarning):
+        assert "car2.z_acc" in got["rms"]
+    with pytest.warns(FutureWarning):
+        assert got["lateral_ride_rms"].get("car1.floor_y_acc") > 0
+    assert got["rms"].get("car9_z_acc") is None and "car9.z_acc" not in got["rms"]
+    with pytest.raises(KeyError):
+        got["rms"]["car9.z_acc"]
+
+
+def test_shaping_filters_connect_to_the_consist_by_name(models):
+    from articss.ride import norms
+    from articss.ride.track import track_spectrum
+
+    lat = models["lateral"]
+    align = track_spectrum("erri-low", "alignment")
+    import dataclasses
+
+    cross = dataclasses.replace(track_spectrum("erri-low", "crosslevel"), quantity="angle")
+    filt = align.shaping_filter(V)
+    assert filt.output_labels == ["track_alignment"]
+    assert cross.shaping_filter(V).output_labels == ["track_crosslevel"]
+    assert align.shaping_filter(V, derivatives=2).output_labels == [
+        "track_alignment", "track_alignment_vel", "track_alignment_acc"]
+    cons = lat.state_space(V, delay="pade", order=6, outputs=["car2_floor_y_acc"],
+                           forces=False)
+    # python-control connects the filter's output to the consist's input of the same name
+    chain = control.interconnect([filt, cons], inputs=["w"], outputs=["car2_floor_y_acc"],
+                                 check_unused=False)
+    built = lat.state_space(V, delay="pade", order=6, outputs=["car2_floor_y_acc"],
+                            prefilter=filt, forces=False)
+    assert norms.h2_norm(chain) == pytest.approx(norms.h2_norm(built), rel=1e-8)

@@ -20,7 +20,9 @@ connection strings. The velocity state of coordinate ``q`` is ``<q>_dot`` (and, 
 descriptor with accelerations, ``<q>_ddot``); Padé states are ``pade<i>`` (one track signal)
 or ``<signal>_pade<i>``.
 
-Functions of articss that take a label accept either form (:func:`resolve_label`).
+Functions of articss that take a label accept either form (:func:`resolve_label`), and results
+keyed by output (``h2_rms``, ``lateral_ride_rms``, ``ResponsePSD.rms``, ``TimeResponse.rms``)
+are :class:`SignalDict` by signal name.
 """
 
 from __future__ import annotations
@@ -28,7 +30,8 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable, Sequence
 
-__all__ = ["signal_name", "signal_names", "state_names", "resolve_label", "speed_tag"]
+__all__ = ["signal_name", "signal_names", "state_names", "resolve_label", "speed_tag",
+           "SignalDict"]
 
 
 def signal_name(label: str) -> str:
@@ -145,3 +148,58 @@ def speed_tag(speed: float) -> str:
         e.g. ``"300kmh"``, ``"83p33kmh"``.
     """
     return f"{speed * 3.6:.4g}kmh".replace(".", "p")
+
+
+class SignalDict(dict):
+    """``{signal name: value}``: a result keyed by output, by the one naming rule.
+
+    Keys are python-control signal names (``"car2_floor_y_acc"``), as every exported system
+    names its outputs. Until issue 25 these results were keyed by the dotted articss label
+    (``"car2.floor_y_acc"``); that spelling still reads for one release (``d[label]``,
+    ``d.get(label)``, ``label in d``) with a ``FutureWarning``.
+
+    Parameters
+    ----------
+    items : mapping or iterable of (str, object), optional
+        Entries; dotted keys are stored under their signal name.
+    """
+
+    def __init__(self, items=()):
+        pairs = items.items() if hasattr(items, "items") else items
+        super().__init__((signal_name(k), v) for k, v in pairs)
+
+    def _legacy(self, key):
+        alt = signal_name(key) if isinstance(key, str) else key
+        if alt != key and dict.__contains__(self, alt):
+            import warnings
+
+            from .checks import user_stacklevel
+
+            warnings.warn(f"{key!r}: results are keyed by signal name now ({alt!r}, the "
+                          "names of the exported systems); the dotted key reads until the next "
+                          "release", FutureWarning, stacklevel=user_stacklevel())
+            return alt
+        return None
+
+    def __getitem__(self, key):
+        if dict.__contains__(self, key):
+            return dict.__getitem__(self, key)
+        alt = self._legacy(key)
+        return dict.__getitem__(self, key if alt is None else alt)
+
+    def __contains__(self, key):
+        return dict.__contains__(self, key) or self._legacy(key) is not None
+
+    def get(self, key, default=None):
+        """``self[key]`` (signal name, or the former dotted label), else ``default``.
+
+        Parameters
+        ----------
+        key : str
+        default : object, optional
+
+        Returns
+        -------
+        object
+        """
+        return self[key] if key in self else default

@@ -202,3 +202,31 @@ def test_interconnect_loop_with_controller_states(lat):
                                                    -2e6 * np.eye(4), np.zeros((4, 4))), ys)
         assert res.speed_kmh == pytest.approx(articss.critical_speed(ref).speed_kmh, abs=TOL)
     assert res.largest_element in lat.dof_labels
+
+
+def test_loop_labels_are_those_of_the_system_at_the_crossing(lat):
+    # interconnect names the loop's states "<subsystem>_<state>", and the subsystem's name
+    # carries the speed: the critical mode is named as the system at the crossing speed
+    K = ct.tf([-GAIN], [1], inputs="truck2_yaw_dot", outputs="truck2_yaw_actuator", name="K")
+
+    def loop(V):
+        return ct.interconnect([lat.state_space(V), K], inputs=["truck1_yaw_actuator"],
+                               outputs=["truck2_yaw"], check_unused=False)
+
+    res = articss.critical_speed(loop, 100, 600)
+    tag = articss.signals.speed_tag(res.speed_kmh * KMH)
+    assert res.largest_element.startswith(f"lateral_{tag}_"), res.largest_element
+    assert "180kmh" not in res.largest_element  # the reference speed's (50 m/s) system
+    modes = articss.modes(loop, 300 * KMH)
+    assert all(lab.startswith("lateral_300kmh_") for lab in modes.labels)
+    # python-control's generic names (control.feedback): the result says how to name them
+    yaw = [f"truck{k}.yaw_vel" for k in range(1, 5)]
+    fb = articss.critical_speed(
+        lambda V: ct.feedback(lat.state_space(V, outputs=yaw), GAIN * np.eye(4)), 100, 600)
+    assert fb.largest_element.startswith("x[")
+    assert any("labels=" in note and "generic" in note for note in fb.notes)
+    named = articss.critical_speed(articss.speed_family(
+        lambda V: ct.feedback(lat.state_space(V, outputs=yaw), GAIN * np.eye(4)),
+        labels=lat.dof_labels), 100, 600)
+    assert named.largest_element in lat.dof_labels
+    assert named.speed_kmh == pytest.approx(fb.speed_kmh, abs=0.02)

@@ -201,4 +201,4 @@ def test_time_response_is_python_control_data(model10, seed6):
     assert isinstance(r, control.TimeResponseData) and r.t[0] == 0.0
     assert r.y.shape == (1, 400) and r.u.shape == (len(track.names), 400)
     assert "random track" in r.title
-    assert set(r.rms()) == {"car1.z_acc"}
+    assert set(r.rms()) == {"car1_z_acc"}  # signal names (issue 25)

@@ -184,10 +184,10 @@ def test_shaping_filter_derivatives_and_weighting_interconnect():
     """Wk-weighted track acceleration: H2 norm via names == weighted_rms of the PSD."""
     spec, v = ReportSpectrum(6), 83.3
     g = spec.shaping_filter(v, derivatives=2)
-    assert g.output_labels == ["z_track", "zdot_track", "zddot_track"]
-    wk = ride.iso_weighting("Wk", inputs="zddot_track", outputs="a_w")
+    assert g.output_labels == ["z_track", "z_track_vel", "z_track_acc"]
+    wk = ride.iso_weighting("Wk", inputs="z_track_acc", outputs="a_w")
     sys = control.interconnect([g, wk], inputs=["w"], outputs=["a_w"],
-                             ignore_outputs=["z_track", "zdot_track"])
+                             ignore_outputs=["z_track", "z_track_vel"])
     assert sys.input_labels == ["w"] and sys.output_labels == ["a_w"]
     f = np.geomspace(1e-3, 3e3, 40001)
     psd_acc = (2 * np.pi * f) ** 4 * spec.temporal_hz(f, v)
@@ -415,7 +415,8 @@ def test_lateral_shaping_filter_is_the_notes_psd(name, component):
     w = np.geomspace(0.01, 500.0, 31)
     np.testing.assert_allclose(np.abs(g(1j * w)).ravel() ** 2 / np.pi,
                                notes_psd(name, component)(w / v) / v, rtol=1e-10)
-    assert g.output_labels == [{"alignment": "y_track", "crosslevel": "dz_track"}[component]]
+    assert g.output_labels == [{"alignment": "track_alignment",
+                                "crosslevel": "dz_track"}[component]]
     assert g.input_labels == ["w"] and np.all(g.D == 0)
 
 
@@ -496,8 +497,8 @@ def test_erri_crosslevel_filter_structure_and_total_variance(level):
     np.testing.assert_allclose(np.sort(g0.poles().real), np.sort([-oc * v, -orr * v, -oss * v]))
     assert abs(g0(0.0)) == 0.0 and abs(g0(1e-3j)) > 0  # the zero at s = 0
     g = spec.shaping_filter(v, derivatives=2)
-    assert g.output_labels == ["dz_track", "dzdot_track", "dzddot_track"]
-    assert g.state_labels == ["dz_track_integral", "dz_track", "dzdot_track"]
+    assert g.output_labels == ["dz_track", "dz_track_vel", "dz_track_acc"]
+    assert g.state_labels == ["dz_track_integral", "dz_track", "dz_track_dot"]
     assert np.all(g.D[:2] == 0) and g.D[2, 0] > 0
     w = 3.0
     resp = g(1j * w)
@@ -515,14 +516,14 @@ def test_crosslevel_angle_is_difference_over_contact_spacing(make, b0):
                                rtol=1e-14)
     assert ang.rms(2.0, 200.0) == pytest.approx(diff.rms(2.0, 200.0) / (2 * b0), rel=1e-10)
     assert (diff.unit, diff.signal, ang.unit, ang.signal) == ("m", "dz_track", "rad",
-                                                              "phi_track")
+                                                              "track_crosslevel")
     assert diff.component == ang.component == "crosslevel"
     assert ang.name == diff.name + "-angle" and diff.name.endswith("-crosslevel")
     # the height difference does not depend on b0; only the angle does
     np.testing.assert_array_equal(diff.spatial(OMEGAS), make().spatial(OMEGAS))
     assert dataclasses.replace(diff, quantity="angle") == ang
     g = ang.shaping_filter(50.0, derivatives=1)
-    assert g.output_labels == ["phi_track", "phidot_track"]
+    assert g.output_labels == ["track_crosslevel", "track_crosslevel_vel"]
     w = np.array([0.3, 4.0, 40.0])
     np.testing.assert_allclose(np.abs(g(1j * w))[0, 0] ** 2 / np.pi, ang.temporal(w, 50.0),
                                rtol=1e-10)
@@ -530,7 +531,7 @@ def test_crosslevel_angle_is_difference_over_contact_spacing(make, b0):
 
 def test_chinese_alignment_check_and_no_crosslevel():
     spec = track_spectrum("chinese", "alignment")
-    assert spec.component == "alignment" and spec.signal == "y_track"
+    assert spec.component == "alignment" and spec.signal == "track_alignment"
     assert spec.rms(2.0, 200.0) * 1e3 == pytest.approx(0.668, abs=5e-4)
     with pytest.raises(ValueError, match=r"no TB/T 3352 cross-level coefficients.*"
                                          r"valid components for chinese: vertical, alignment"):
@@ -547,7 +548,7 @@ def test_factory_components_contract():
         "seed4": ("vertical",), "seed5": ("vertical",), "seed6": ("vertical",),
         **{f"fra{c}": every for c in range(1, 7)}, "erri-low": every, "erri-high": every,
         "chinese": ("vertical", "alignment")}
-    signals = {"vertical": "z_track", "alignment": "y_track", "crosslevel": "dz_track"}
+    signals = {"vertical": "z_track", "alignment": "track_alignment", "crosslevel": "dz_track"}
     for name, comps in track.SPECTRUM_COMPONENTS.items():
         assert track_spectrum(name) == track_spectrum(name, "vertical")
         assert track_spectrum(name).name == name  # vertical: unchanged names

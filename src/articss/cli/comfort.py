@@ -44,6 +44,7 @@ def lateral_ride(args, lo: float, hi: float) -> None:
     from ..ride.comfort import lateral_spectra
     from ..ride.response import response_psd
     from ..ride.weighting import iso2631_reduced_comfort, weighted_rms
+    from ..signals import signal_name
 
     spectra = lateral_spectra(args.track)
     model = point_from_args(args).model()
@@ -66,10 +67,11 @@ def lateral_ride(args, lo: float, hi: float) -> None:
         "speed_kmh": args.speed_kmh,
         "track": args.track,
         "band_hz": [lo, hi],
-        "y_acc_rms_m_s2": {c: band_rms[o] for c, o in zip(cars, outs, strict=True)},
-        "y_acc_wd_rms_m_s2": {c: wd[o] for c, o in zip(cars, outs, strict=True)},
+        "y_acc_rms_m_s2": {c: band_rms[signal_name(o)] for c, o in zip(cars, outs,
+                                                                         strict=True)},
+        "y_acc_wd_rms_m_s2": {c: wd[signal_name(o)] for c, o in zip(cars, outs, strict=True)},
         "y_acc_wd_rms_by_signal_m_s2": parts,
-        "sperling_lateral": {c: sp[o] for c, o in zip(cars, outs, strict=True)},
+        "sperling_lateral": {c: sp[signal_name(o)] for c, o in zip(cars, outs, strict=True)},
         "third_octave": {
             "centre_hz": third.bands.nominal.tolist(),
             "rms_m_s2": {c: third.rms[i].tolist() for i, c in enumerate(cars)},
@@ -86,7 +88,7 @@ def lateral_ride(args, lo: float, hi: float) -> None:
              f"uncorrelated), {args.speed_kmh:g} km/h",
              f"{'car':>8} {f'{lo:g}-{hi:g} Hz m/s2':>16} {'Wd m/s2':>9} {'Sperling':>9}"]
     for c in cars:
-        lines.append(f"{c:>8} {obj['y_acc_rms_m_s2'][c]:16.4f} {wd[f'{c}.floor_y_acc']:9.4f} "
+        lines.append(f"{c:>8} {obj['y_acc_rms_m_s2'][c]:16.4f} {obj['y_acc_wd_rms_m_s2'][c]:9.4f} "
                      f"{obj['sperling_lateral'][c]:9.3f}")
     emit(args, obj, "\n".join(lines))
 
@@ -119,8 +121,8 @@ def cmd_comfort(args) -> None:
     obj["track"] = args.track
     obj["speed_kmh"] = args.speed_kmh
     obj["band_hz"] = [lo, hi]
-    obj["y_acc_rms_m_s2"] = {c: ry[f"{c}.floor_y_acc"] for c in cars}
-    obj["z_acc_rms_m_s2"] = {c: rz[f"{c}.z_acc"] for c in cars}
+    obj["y_acc_rms_m_s2"] = {c: ry[f"{c}_floor_y_acc"] for c in cars}
+    obj["z_acc_rms_m_s2"] = {c: rz[f"{c}_z_acc"] for c in cars}
     val = res.values
     lines = [f"EN 12299 mean comfort N_MV (standard method), {args.track} track, "
              f"{args.speed_kmh:g} km/h, {args.duration:g} s, seed {args.seed}",

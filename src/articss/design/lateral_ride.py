@@ -51,6 +51,7 @@ from ..models.factory import ModelPoint
 from ..parallel import blas_limits, limited_blas, run
 from ..results import nonfinite_as_none, result_dict
 from ..ride.plant import ride_plant
+from ..signals import SignalDict
 from ..stability.search import critical_speed
 from ..studies.tradeoff import Tradeoff, pareto_front
 from .base import output_variances, spectrum_of
@@ -187,8 +188,9 @@ def lateral_ride_rms(model, speed: float = RIDE_SPEED, track=RIDE_TRACK, outputs
 
     Returns
     -------
-    dict
-        ``{output: rms}`` (m/s²).
+    articss.signals.SignalDict
+        ``{output signal name: rms}`` (m/s², ``"car2_floor_y_acc"``; the dotted label reads
+        for one release with a ``FutureWarning``).
 
     Raises
     ------
@@ -200,7 +202,7 @@ def lateral_ride_rms(model, speed: float = RIDE_SPEED, track=RIDE_TRACK, outputs
     sys = lateral_ride_plant(m, speed, track, names, weighting, order)
     with blas_limits():  # one-thread BLAS: ~10x faster for these sizes on 2 cores
         var = output_variances(sys, "lateral ride")
-    return dict(zip(names, np.sqrt(var).tolist(), strict=True))
+    return SignalDict(zip(names, np.sqrt(var).tolist(), strict=True))
 
 
 # ---------------------------------------------------------------------- Pareto trade-off

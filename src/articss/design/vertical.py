@@ -20,6 +20,7 @@ from ..models.base import SecondOrderModel
 from ..models.factory import ModelPoint
 from ..parallel import limited_blas
 from ..ride.plant import ride_plant, weighting_blocks
+from ..signals import SignalDict
 from .base import DampingOptimum, DesignError, output_variances, spectrum_of
 
 __all__ = ["RideH2", "ride_system", "ride_h2", "optimal_secondary_damping", "actuated_plant",
@@ -97,7 +98,8 @@ class RideH2:
     Attributes
     ----------
     rms : dict
-        ``{output: rms}`` (output units, m/s² for accelerations), over all frequencies.
+        ``{output signal name: rms}`` (:class:`articss.signals.SignalDict`; output units,
+        m/s² for accelerations), over all frequencies.
     speed : float
         m/s.
     track : str
@@ -169,7 +171,7 @@ def ride_h2(consist, speed: float, track, outputs=None, weighting: str | None = 
     sys = ride_system(vm, speed, spec, outputs, weighting, order)
     names = _outputs(vm, outputs)
     var = output_variances(sys, "ride")
-    rms = dict(zip(names, np.sqrt(var).tolist(), strict=True))
+    rms = SignalDict(zip(names, np.sqrt(var).tolist(), strict=True))
     return RideH2(rms, float(speed), spec.name, weighting, int(order))
 
 
@@ -284,7 +286,7 @@ class SuspensionResult:
     mean_rms : float
         Root-mean-square over the cars of the weighted cg accelerations (m/s²).
     rms : dict
-        ``{output: weighted RMS}`` (m/s²).
+        ``{output signal name: weighted RMS}`` (m/s², :class:`articss.signals.SignalDict`).
     force_rms : float
         Root-mean-square over the actuators of the RMS force (N); 0 for passive.
     parameter : float or None
@@ -307,8 +309,8 @@ def _ride_measures(sys, names: Sequence[str], n_perf: int, label, parameter=None
     perf, frc = rms[:n_perf], rms[n_perf:]
     mean = float(np.sqrt(np.mean(perf**2)))
     force = float(np.sqrt(np.mean(frc**2))) if frc.size else 0.0
-    return SuspensionResult(label, mean, dict(zip(names[:n_perf], perf.tolist(), strict=True)),
-                            force, parameter, controller)
+    rms = SignalDict(zip(names[:n_perf], perf.tolist(), strict=True))
+    return SuspensionResult(label, mean, rms, force, parameter, controller)
 
 
 @limited_blas

@@ -25,6 +25,7 @@ from ..checks import KMH
 from ..models.feedback import OutputFeedbackLoop
 from ..parallel import blas_limits
 from ..plotting.design import yaw_control_plot
+from ..signals import SignalDict
 from ..stability.search import critical_speed
 from .base import DesignError, output_variances
 from .lateral_ride import (
@@ -68,7 +69,8 @@ class H2YawDesign:
     measurements : tuple of str
         Measured model outputs.
     rms : dict
-        ``{output: Wd RMS}`` (m/s²) of the closed loop at the design speed, track only.
+        ``{output signal name: Wd RMS}`` (m/s², :class:`articss.signals.SignalDict`) of the
+        closed loop at the design speed, track only.
     passive_rms : dict
         The same outputs without control.
     torque_rms : float
@@ -230,7 +232,7 @@ def _h2_yaw_control(model, design_speed, rho, noise, track, weighting, order, me
     crit = (critical_speed(loop, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, step_kmh=step_kmh,
                            method="scan") if evaluate_speed else None)
     return H2YawDesign(ctrl, loop, v, float(rho), (float(noise[0]), float(noise[1])),
-                       tuple(meas), dict(zip(perf, z.tolist(), strict=True)), passive,
+                       tuple(meas), SignalDict(zip(perf, z.tolist(), strict=True)), passive,
                        float(np.sqrt(np.mean(u**2))), poles, crit, vr)
 
 
@@ -250,7 +252,7 @@ class ControllerRow:
     torque_rms : float
         Root-mean-square over the actuators of the RMS torque (N m), track only; 0 passive.
     rms : dict
-        ``{output: RMS}`` (m/s²).
+        ``{output signal name: RMS}`` (m/s², :class:`articss.signals.SignalDict`).
     """
 
     label: str
@@ -325,7 +327,7 @@ def _lqr_row(model, lqr, v, track, weighting, order):
     z, u, _ = _close(plant, gain, len(perf), "lqr")
     return ControllerRow("LQR", lqr.active_critical_kmh, float(z.max()),
                          float(np.sqrt(np.mean(z**2))), float(np.sqrt(np.mean(u**2))),
-                         dict(zip(perf, z.tolist(), strict=True)))
+                         SignalDict(zip(perf, z.tolist(), strict=True)))
 
 
 def compare_yaw_controllers(model, design_speed: float = RIDE_SPEED, rho: float = 1e-4,

@@ -115,6 +115,23 @@ class FirstOrderForm(abc.ABC):
     def speed_dependent(self) -> bool:
         """True if ``A`` depends on speed."""
 
+    def labels_at(self, speed: float | None) -> tuple[str, ...]:
+        """Mode-shape labels of the system at ``speed`` (``labels`` unless they change).
+
+        A speed family whose labels are its state names takes them from the system at that
+        speed (an interconnected system's states carry its subsystems' speed-stamped names).
+
+        Parameters
+        ----------
+        speed : float or None
+            m/s.
+
+        Returns
+        -------
+        tuple of str
+        """
+        return self.labels
+
 
 @dataclass(frozen=True)
 class FirstOrder(FirstOrderForm):

@@ -107,6 +107,8 @@ class SampledFirstOrder(FirstOrderForm):
         Mode-shape coordinate labels.
     step : float
         Relative step ``h / V`` of the central differences.
+    labels_at : callable, optional
+        ``V -> labels`` when the labels are the system's state names at each speed.
 
     Attributes
     ----------
@@ -116,11 +118,30 @@ class SampledFirstOrder(FirstOrderForm):
     """
 
     def __init__(self, matrix: Callable[[float], np.ndarray], order: Sequence[int],
-                 labels: Sequence[str], step: float = CENTRAL_STEP):
+                 labels: Sequence[str], step: float = CENTRAL_STEP,
+                 labels_at: Callable[[float], Sequence[str]] | None = None):
         self._matrix = matrix
         self._order = np.asarray(order, dtype=int)
         self.labels = tuple(labels)
         self.step = float(step)
+        self._labels_at = labels_at
+
+    def labels_at(self, speed: float | None) -> tuple[str, ...]:
+        """Mode-shape labels of the callable's system at ``speed`` (its state names there
+        when the labels are state names; else :attr:`labels`).
+
+        Parameters
+        ----------
+        speed : float or None
+            m/s.
+
+        Returns
+        -------
+        tuple of str
+        """
+        if self._labels_at is None or speed is None:
+            return self.labels
+        return tuple(self._labels_at(float(speed)))
 
     @property
     def derivative(self) -> str:
@@ -251,7 +272,18 @@ class SpeedFamily(FirstOrderModel):
         order, coords = self._coordinates(labels)
         self.dof_labels = tuple(coords)
         self._cache: dict[float, np.ndarray] = {v0: A}
-        self._fo = SampledFirstOrder(self._matrix, order, coords, step)
+        self._states_by_speed: dict[float, tuple] = {v0: self._states}
+        # python-control's generic names (x[i], after control.feedback): nothing to name the
+        # mode shapes by; the search results say so
+        self.generic_labels = labels is None and all(_GENERIC.match(s) for s in self._states)
+        by_states = None
+        if labels is None and system:
+            head = list(order[:len(coords)])
+
+            def by_states(v):  # the state names of the system at v (speed-stamped prefixes)
+                return [self._states_at(v)[i] for i in head]
+
+        self._fo = SampledFirstOrder(self._matrix, order, coords, step, labels_at=by_states)
         self.derivative = self._fo.derivative
 
     @property
@@ -307,10 +339,15 @@ class SpeedFamily(FirstOrderModel):
             raise FamilyError(f"speed family: fn({speed:.4g} m/s) raised "
                               f"{type(exc).__name__}: {exc}") from exc
 
+    def _states_at(self, speed: float) -> tuple:
+        if speed not in self._states_by_speed:
+            self._matrix(speed)
+        return self._states_by_speed.get(speed, self._states)
+
     def _matrix(self, speed: float) -> np.ndarray:
         if speed in self._cache:
             return self._cache[speed]
-        A, _ = _first_order_matrix(self._call(speed), speed)
+        A, states = _first_order_matrix(self._call(speed), speed)
         if A.shape != (self.n_states, self.n_states):
             raise FamilyError(f"speed family: fn({speed:.4g} m/s) has {A.shape[0]} states, "
                               f"{self.n_states} at the reference speed; the size must not "
@@ -319,7 +356,10 @@ class SpeedFamily(FirstOrderModel):
             raise FamilyError(f"speed family: fn({speed:.4g} m/s) has non-finite entries")
         if len(self._cache) > 16:
             self._cache.clear()
+            self._states_by_speed.clear()
         self._cache[speed] = A
+        if states is not None:
+            self._states_by_speed[speed] = tuple(states)
         return A
 
     def first_order(self) -> SampledFirstOrder:

@@ -20,6 +20,7 @@ import numpy as np
 from ..checks import KMH, check_speed
 from ..parallel import limited_blas
 from ..results import jsonable
+from ..signals import signal_name
 from .response import random_response, response_psd
 
 __all__ = ["lateral_spectra", "ComfortResult", "mean_comfort"]
@@ -236,7 +237,8 @@ def mean_comfort(lateral, vertical, speed: float, track="erri-low", *, duration:
         vals[f"{ax}_{w}_rms_time_m_s2"] = dict(zip(cars, trms.tolist(), strict=True))
         vals[f"{ax}_5s_rms_relative_sd"] = dict(zip(cars, np.atleast_1d(est.relative_sd)
                                                     .tolist(), strict=True))
-        vals[f"sperling_{sp_axis}"] = {c: sp[o] for c, o in zip(cars, outs, strict=True)}
+        vals[f"sperling_{sp_axis}"] = {c: sp[signal_name(o)] for c, o in zip(cars, outs,
+                                                                              strict=True)}
         p95[ax] = (tp, np.atleast_1d(est.percentile), np.atleast_1d(est.rms))
     nmv = np.atleast_1d(mean_comfort_index(0.0, p95["y"][0], p95["z"][0]))
     nmv_sp = np.atleast_1d(mean_comfort_index(0.0, p95["y"][1], p95["z"][1]))

@@ -31,7 +31,7 @@ import numpy as np
 
 from ..checks import check_frequency_grid, check_speed
 from ..parallel import limited_blas
-from ..signals import signal_name
+from ..signals import SignalDict, signal_name
 from .norms import output_variances
 from .plant import model_track, ride_plant, track_drives, track_signal
 from .weighting import rms_from_psd, third_octave_rms
@@ -110,13 +110,13 @@ class ResponsePSD:
 
         Returns
         -------
-        dict
-            ``{output: weighted rms}`` (m/s² for acceleration outputs).
+        articss.signals.SignalDict
+            ``{output signal name: weighted rms}`` (m/s² for acceleration outputs).
         """
         from .weighting import weighted_rms
 
         vals = weighted_rms(self.frequencies_hz, self.psd, weighting, band)
-        return dict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
+        return SignalDict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
 
     def sperling(self, axis: str, band=(0.5, 30.0)) -> dict[str, float]:
         """Sperling ride index of each (acceleration) output (:func:`articss.ride.sperling`).
@@ -130,13 +130,13 @@ class ResponsePSD:
 
         Returns
         -------
-        dict
-            ``{output: W_z}``.
+        articss.signals.SignalDict
+            ``{output signal name: W_z}``.
         """
         from .weighting import sperling
 
         vals = sperling(self.frequencies_hz, self.psd, axis, band)
-        return dict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
+        return SignalDict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
 
     def rms(self, band=(0.0, 50.0)) -> dict[str, float]:
         """RMS of each output over a band.
@@ -148,11 +148,12 @@ class ResponsePSD:
 
         Returns
         -------
-        dict
-            ``{output: rms}`` in output units.
+        articss.signals.SignalDict
+            ``{output signal name: rms}`` in output units (``"car6_z_acc"``; the dotted
+            label reads for one release with a ``FutureWarning``).
         """
         vals = rms_from_psd(self.frequencies_hz, self.psd, band)
-        return dict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
+        return SignalDict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
 
     def third_octave(self, fmin: float = 0.5, fmax: float = 50.0):
         """One-third octave RMS of each output.
@@ -261,8 +262,9 @@ def rms(model, speed: float, spectrum, outputs=None, band=(0.0, 50.0),
 
     Returns
     -------
-    dict
-        ``{output: rms}``.
+    articss.signals.SignalDict
+        ``{output signal name: rms}`` (``"car6_z_acc"``; the dotted label reads for one
+        release with a ``FutureWarning``).
     """
     lo, hi = float(band[0]), float(band[1])
     if not (0 <= lo < hi) or not np.isfinite(hi):
@@ -298,9 +300,9 @@ def consist_rms(model, speed: float, spectrum, band=(0.0, 50.0),
     outs = ([f"{c}.z_acc" for c in cars] + [f"{c}.pitch_acc" for c in cars]
             + [f"{j}.z_acc" for j in joints])
     r = rms(model, speed, spectrum, outs, band, n_points)
-    return {"bounce": {c: r[f"{c}.z_acc"] for c in cars},
-            "pitch": {c: r[f"{c}.pitch_acc"] for c in cars},
-            "joint": {j: r[f"{j}.z_acc"] for j in joints}}
+    return {"bounce": {c: r[f"{c}_z_acc"] for c in cars},
+            "pitch": {c: r[f"{c}_pitch_acc"] for c in cars},
+            "joint": {j: r[f"{j}_z_acc"] for j in joints}}
 
 
 def third_octave_response(model, speed: float, spectrum, outputs,
@@ -374,8 +376,9 @@ def h2_rms(model, speed: float, spectrum, outputs, order: int = 6,
 
     Returns
     -------
-    dict
-        ``{output: rms}``.
+    articss.signals.SignalDict
+        ``{output signal name: rms}`` (the dotted label reads for one release with a
+        ``FutureWarning``).
 
     Raises
     ------
@@ -407,7 +410,7 @@ def h2_rms(model, speed: float, spectrum, outputs, order: int = 6,
     for name, val in out.items():
         if not np.isfinite(val):
             raise ValueError(f"{name}: H2 norm is not finite (pole on the imaginary axis?)")
-    return out
+    return SignalDict(out)
 
 
 # ---------------------------------------------------------------------- time domain
@@ -483,11 +486,12 @@ class TimeResponse(control.TimeResponseData):
 
         Returns
         -------
-        dict
-            ``{output name (articss spelling): RMS}`` in output units.
+        articss.signals.SignalDict
+            ``{output signal name: RMS}`` in output units (the names of ``output_labels``;
+            the dotted articss spelling reads for one release with a ``FutureWarning``).
         """
         sel = self.t >= t_start
-        return dict(zip(self.output_names,
+        return SignalDict(zip(self.output_names,
                         np.sqrt(np.mean(self.y[:, sel] ** 2, axis=1)).tolist(), strict=True))
 
     def window(self, start: int, stop: int, t0: float = 0.0) -> TimeResponse:

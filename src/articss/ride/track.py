@@ -21,8 +21,9 @@ Conventions used throughout (see also ``docs/track-and-ride.md``):
   Then the one-sided output PSD is ``|G(j omega)|**2 / pi`` per rad/s, so the filter is scaled
   to ``|G(j omega)|**2 = pi * S_t(omega)`` and ``control.norm(G, 2)**2`` is the variance of the
   track irregularity.  In a fixed-step simulation with step ``dt`` use ``w_k ~ N(0, 1/dt)``.
-  The output is named by ``spectrum.signal`` (``"z_track"``, ``"y_track"``, ``"dz_track"``,
-  ``"phi_track"``).
+  The output is named by ``spectrum.signal``, the model's track input it drives
+  (``"z_track"``, ``"track_alignment"``, ``"track_crosslevel"``; ``"dz_track"`` for a
+  rail-height difference).
 """
 
 from __future__ import annotations

@@ -12,11 +12,12 @@ Components (the ``component`` argument of :func:`articss.ride.track.track_spectr
 * ``"vertical"``: vertical profile z (m), shaping-filter output ``"z_track"``;
 * ``"alignment"``: lateral alignment y (m), lateral displacement of the track centre line,
   positive to the left (+y of the lateral model: x forward, y left, z up); output
-  ``"y_track"``;
+  ``"track_alignment"``, the lateral model's input of that name;
 * ``"crosslevel"``: cross-level.  By default (``quantity="difference"``) the rail-height
   difference ``dz = z_left - z_right`` (m, positive with the left rail high), output
   ``"dz_track"``; with ``quantity="angle"`` the cross-level angle
-  ``phi = dz / (2 b0)`` (rad, positive roll about +x), output ``"phi_track"``, where ``b0``
+  ``phi = dz / (2 b0)`` (rad, positive roll about +x), output ``"track_crosslevel"`` (the
+  lateral model's input), where ``b0``
   (``half_spacing``, default 0.75 m) is half the lateral spacing of the wheel-rail contact
   points.  The PSD of the angle is that of the difference divided by ``(2 b0)**2``.
 """
@@ -71,9 +72,10 @@ def scalar_out(arr):
 
 
 def _signal_names(signal):
-    """``"y_track"`` -> ``["y_track", "ydot_track", "yddot_track"]``."""
-    base = signal[: -len("_track")]
-    return [signal, f"{base}dot_track", f"{base}ddot_track"]
+    """Outputs and states of a filter of ``signal``, by the one naming rule (``_vel``/``_acc``
+    outputs, ``_dot`` states): ``"z_track"`` -> ``["z_track", "z_track_vel", "z_track_acc"]``,
+    ``["z_track", "z_track_dot"]``."""
+    return [signal, f"{signal}_vel", f"{signal}_acc"], [signal, f"{signal}_dot"]
 
 
 def _phase_variable_filter(gain, den, zero_at_origin, derivatives, signal, name):
@@ -94,8 +96,8 @@ def _phase_variable_filter(gain, den, zero_at_origin, derivatives, signal, name)
     rows = [*np.eye(n), A[-1]]  # signal = state m, rate = state m+1, acceleration = last row
     C = np.array(rows[m: m + derivatives + 1])
     D = np.array([[0.0], [0.0], [gain]])[: derivatives + 1]
-    names = _signal_names(signal)
-    states = ([f"{signal}_integral"] if m else []) + names[:2]
+    names, state_pair = _signal_names(signal)
+    states = ([f"{signal}_integral"] if m else []) + state_pair
     return control.ss(A, B, C, D, inputs=["w"], outputs=names[: derivatives + 1],
                       states=states, name=name)
 
@@ -135,11 +137,15 @@ class TrackSpectrum(ABC):
     def signal(self) -> str:
         """python-control name of the irregularity output of :meth:`shaping_filter`.
 
-        ``"z_track"`` (vertical), ``"y_track"`` (alignment), ``"dz_track"`` (cross-level
-        height difference) or ``"phi_track"`` (cross-level angle); the rate and acceleration
-        outputs add ``dot``/``ddot`` before ``_track`` (``"ydot_track"``).
+        The lateral and vertical models' track inputs, so that a filter connects to a
+        consist by name: ``"z_track"`` (vertical), ``"track_alignment"`` (alignment),
+        ``"track_crosslevel"`` (cross-level angle); ``"dz_track"`` for a cross-level height
+        difference (m: scale it by ``crosslevel_per_height`` before it drives
+        ``track_crosslevel``, rad). The rate and acceleration outputs add ``_vel``/``_acc``
+        (``"track_alignment_vel"``); before issue 25 ``"y_track"``, ``"phi_track"``,
+        ``"zdot_track"``, ``"zddot_track"``.
         """
-        return {"vertical": "z_track", "alignment": "y_track"}[self.component]
+        return {"vertical": "z_track", "alignment": "track_alignment"}[self.component]
 
     @property
     def wavelength_range(self) -> tuple[float, float] | None:
@@ -328,17 +334,18 @@ class _TwoPoleSpectrum(TrackSpectrum):
         speed : float
             Vehicle speed (m/s), > 0.
         derivatives : int
-            0, 1 or 2: also output the rate (e.g. ``"zdot_track"``, m/s) and the acceleration
-            (``"zddot_track"``, m/s**2).  The acceleration output has a direct feedthrough from
+            0, 1 or 2: also output the rate (e.g. ``"z_track_vel"``, m/s) and the acceleration
+            (``"z_track_acc"``, m/s**2).  The acceleration output has a direct feedthrough from
             ``w`` (D != 0), so its H2 norm is infinite unless it is filtered (e.g. by an ISO
             weighting).
 
         Returns
         -------
         sys : control.StateSpace
-            Input ``"w"``; outputs :attr:`signal` (``"z_track"`` vertical, ``"y_track"``
-            alignment, ``"dz_track"``/``"phi_track"`` cross-level) [, rate, acceleration];
-            states the signal and its rate (e.g. ``"z_track"``, ``"zdot_track"``).
+            Input ``"w"``; outputs :attr:`signal` (``"z_track"`` vertical,
+            ``"track_alignment"`` alignment, ``"dz_track"``/``"track_crosslevel"`` cross-level)
+            [, rate, acceleration]; states the signal and its rate (e.g. ``"z_track"``,
+            ``"z_track_dot"``).
         """
         v = _speed(speed)
         a, oc, orr = self.coefficients
@@ -430,7 +437,7 @@ class _CrossLevel:
 
     @property
     def signal(self):
-        return "dz_track" if self.quantity == "difference" else "phi_track"
+        return "dz_track" if self.quantity == "difference" else "track_crosslevel"
 
     @property
     def _scale(self):
@@ -470,7 +477,7 @@ class FRASpectrum(_TwoPoleSpectrum):
     (:attr:`wavelength_range`).  The ``1/Omega**2`` low-frequency asymptote makes the variance
     over all wavelengths infinite: the shaping filter has a pole at s = 0 and an infinite H2
     norm; only band-limited statistics are finite.  Alignment (``A_a``) is the lateral
-    displacement of the track (m, +y left), shaping-filter output ``"y_track"``; the
+    displacement of the track (m, +y left), shaping-filter output ``"track_alignment"``; the
     cross-level spectrum is :class:`FRACrossLevelSpectrum`.
 
     Parameters
@@ -589,7 +596,7 @@ class ERRISpectrum(_TwoPoleSpectrum):
     the vertical profile over wavelengths 1-80 m is 2.074 mm (low) and 3.394 mm (high),
     matching the published check values 2.07 / 3.39 mm (two-sided would give 1.47 / 2.40 mm).
     Alignment is the lateral displacement of the track (m, +y left), shaping-filter output
-    ``"y_track"``; its RMS over 1-80 m is 1.504 mm (low) and 2.556 mm (high).  No validity
+    ``"track_alignment"``; its RMS over 1-80 m is 1.504 mm (low) and 2.556 mm (high).  No validity
     band is stated.  The cross-level spectrum is :class:`ERRICrossLevelSpectrum`.
 
     Parameters
@@ -705,14 +712,16 @@ class ERRICrossLevelSpectrum(_CrossLevel, TrackSpectrum):
         speed : float
             Vehicle speed (m/s), > 0.
         derivatives : int
-            0, 1 or 2: also output the rate (``"dzdot_track"`` m/s or ``"phidot_track"``
-            rad/s) and the acceleration (``"dzddot_track"``/``"phiddot_track"``, with a direct
+            0, 1 or 2: also output the rate (``"dz_track_vel"`` m/s or
+            ``"track_crosslevel_vel"`` rad/s) and the acceleration (``"dz_track_acc"``/
+            ``"track_crosslevel_acc"``, with a direct
             feedthrough from ``w``).
 
         Returns
         -------
         sys : control.StateSpace
-            Input ``"w"``; outputs :attr:`signal` (``"dz_track"`` m or ``"phi_track"`` rad)
+            Input ``"w"``; outputs :attr:`signal` (``"dz_track"`` m or ``"track_crosslevel"``
+            rad)
             [, rate, acceleration]; states the time integral of the signal
             (``"dz_track_integral"``), the signal and its rate.
         """

@@ -339,7 +339,8 @@ class DenseSpectrum:
         """
         # The Newton iterate lies within tol/10 of the root: its rightmost eigenpair (from the
         # quadratic inverse iteration) is the critical mode, no extra full eigen-solve needed.
-        return mode_from_eigenpair(complex(sample.lam[0]), sample.vec, self.fo.labels)
+        return mode_from_eigenpair(complex(sample.lam[0]), sample.vec,
+                                   self.fo.labels_at(vk * KMH))
 
 
 class FirstOrderSpectrum:
@@ -390,8 +391,10 @@ class FirstOrderSpectrum:
         Returns
         -------
         Mode
+            Labelled as the system at ``vk`` (a speed family's state names at that speed).
         """
-        return mode_from_eigenpair(complex(sample.lam[0]), sample.vec, self.fo.labels)
+        return mode_from_eigenpair(complex(sample.lam[0]), sample.vec,
+                                   self.fo.labels_at(vk * KMH))
 
 
 class SparseSpectrum:

@@ -333,4 +333,4 @@ def modes(model, speed: float | None = None, *,
     if include_overdamped is None:
         include_overdamped = model.speed_dependent
     fo = model.first_order()
-    return _modal_table(fo.A(v), fo.labels, v, include_overdamped, model.mode_kind)
+    return _modal_table(fo.A(v), fo.labels_at(v), v, include_overdamped, model.mode_kind)

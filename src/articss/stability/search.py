@@ -434,8 +434,13 @@ def _long_step_note(step_max: float) -> str:
 
 def _first_order_note(model) -> str:
     """What a first-order-only search used for its eigenvalue derivatives."""
-    return (f"{model.kind} model without second-order matrices: eigenvalues of A(V) by dense "
+    note = (f"{model.kind} model without second-order matrices: eigenvalues of A(V) by dense "
             f"eig; dA/dV {model.first_order().derivative}")
+    if getattr(model, "generic_labels", False):
+        note += ("; its states have python-control's generic names x[i] (control.feedback "
+                 "resets names), so largest_element names a state x[i]: pass "
+                 "speed_family(fn, labels=plant_model.dof_labels) to name the mode shapes")
+    return note
 
 
 def _adaptive_search(model, engine, vmin_kmh, vmax_kmh, tol_kmh, step_max, progress,
