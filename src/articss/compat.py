@@ -30,7 +30,7 @@ from collections.abc import Callable, Mapping, Sequence
 from types import MappingProxyType
 
 __all__ = ["moved_names", "legacy_positional", "MOVED_MODULES", "install_module_moves",
-           "deprecated_method", "DeprecatedAttribute"]
+           "deprecated_method", "DeprecatedAttribute", "renamed_keyword"]
 
 
 def moved_names(module: str, moves: Mapping[str, str]) -> Callable[[str], object]:
@@ -97,6 +97,46 @@ def legacy_positional(where: str, args: Sequence, names: Sequence[str], given: M
     warnings.warn(f"{where}: positional {', '.join(out)} keep their old meaning for one "
                   f"release and will then be an error; {advice}", FutureWarning, stacklevel=3)
     return out
+
+
+def renamed_keyword(where: str, old: str, new: str, old_value, new_value, default):
+    """The value of an argument renamed to say its unit (``f_max`` -> ``f_max_hz``).
+
+    The old keyword keeps working for one release with a ``FutureWarning``.
+
+    Parameters
+    ----------
+    where : str
+        The function, for the message.
+    old, new : str
+        The former and the current argument names.
+    old_value : object
+        The value passed by the old name (None when not passed).
+    new_value : object
+        The value of the new argument.
+    default : object
+        The new argument's default (to tell whether it was passed too).
+
+    Returns
+    -------
+    object
+        ``old_value`` if given, else ``new_value``.
+
+    Raises
+    ------
+    TypeError
+        Both names given.
+    """
+    if old_value is None:
+        return new_value
+    if new_value is not default and new_value != default:
+        raise TypeError(f"{where}: {old}= and {new}= both given ({new}= is the new name)")
+    from .checks import user_stacklevel
+
+    warnings.warn(f"{where}: {old}= is now {new}= (the unit in the name); {old}= works for one "
+                  "release and will then be an error", FutureWarning,
+                  stacklevel=user_stacklevel())
+    return old_value
 
 
 def deprecated_method(where: str, target: str, instead: str) -> Callable:

@@ -97,12 +97,17 @@ def _parser():
 
 KWARG_CALLS = {
     "articss.cli.common.Parser.__init__": _parser,
+    "articss.contact.spec.ContactSpec.table": lambda: articss.contact.parse_contact(
+        "S1002/60E1/40").table(no_such_option=1),
     "articss.models.factory.ModelPoint.replace": lambda: articss.ModelPoint(n_cars=1).replace(
         no_such_key=1.0),
     "articss.models.lateral.lateral_model": lambda: articss.lateral_model(
         articss.articulated(1), no_such_option=1),
     "articss.models.vertical.vertical_model": lambda: articss.vertical_model(
         articss.articulated(1), no_such_option=1),
+    # python-control's StateSpace keywords (states=, name= ...) pass through; it refuses others
+    "articss.models.track_input.PadeStateSpace.__init__":
+        lambda: articss.models.track_input.PadeStateSpace(*([[0.0]],) * 4, no_such_option=1),
     "articss.parameters.Parameters.replace": lambda: articss.load_parameters().replace(
         no_such_key=1.0),
     "articss.parameters.load_parameters": lambda: articss.load_parameters(no_such_key=1.0),

@@ -128,3 +128,31 @@ def test_damping_plots_and_mode_plots_are_control_plots(loci, lat):
     assert isinstance(articss.modes(lat, 300 * KMH).plot(0, model=lat), ct.ControlPlot)
     vm = articss.vertical_model(articss.articulated(3))
     assert isinstance(articss.modes(vm).plot(0, model=vm), ct.ControlPlot)
+
+
+def test_one_default_for_every_locus_plot(lat):
+    # control.root_locus_plot(sl) calls sl.plot(); control.pole_zero_plot(sl) draws the loci
+    # itself: all draw every branch (before issue 25: 8 against all of them)
+    sl = locus.speed_locus(lat, SPEEDS[::5])
+    n = sl.eigenvalues.shape[1]
+    counts = {}
+    for what, draw in (("root_locus_plot", lambda: ct.root_locus_plot(sl)),
+                       ("pole_zero_plot", lambda: ct.pole_zero_plot(sl)),
+                       ("plot", lambda: sl.plot())):
+        counts[what] = len(draw().lines[0, 2])
+        plt.close("all")
+    assert counts == {"root_locus_plot": n, "pole_zero_plot": n, "plot": n}
+    assert len(sl.plot(k=8).lines[0, 2]) == 8
+    plt.close("all")
+
+
+def test_speed_locus_takes_kmh_by_name(lat):
+    kmh = np.linspace(250.0, 400.0, 7)
+    a = locus.speed_locus(lat, kmh * KMH)
+    b = locus.speed_locus(lat, speeds_kmh=kmh)
+    np.testing.assert_allclose(b.speeds, a.speeds, rtol=1e-15)
+    np.testing.assert_allclose(b.eigenvalues, a.eigenvalues, rtol=1e-12)
+    with pytest.raises(ValueError, match="exactly one"):
+        locus.speed_locus(lat, kmh * KMH, speeds_kmh=kmh)
+    with pytest.raises(ValueError, match="exactly one"):
+        locus.speed_locus(lat)

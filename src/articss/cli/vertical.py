@@ -44,7 +44,7 @@ def cmd_dropouts(args) -> None:
 
     consist = consist_from_args(args)
     table = dropout_frequencies(consist, args.speed_kmh * KMH, n_max=args.n_max,
-                                f_max=args.fmax)
+                                f_max_hz=args.fmax)
     obj = {str(k): {"bounce_hz": v["bounce_hz"], "pitch_hz": v["pitch_hz"]}
            for k, v in table.items()}
     lines = [f"dropout frequencies (eq. 3-28/3-29) at {args.speed_kmh:g} km/h, "

@@ -27,7 +27,7 @@ _BRANCH_GID = "articss-speed-locus-branch"
 _MARK_STYLES = (dict(color="0.5", ls=":", lw=1), dict(color="k", ls="--", lw=0.8))
 
 
-def speed_locus_plot(locus, k: int | None = 8, label_speeds_kmh=None, ax=None, title=None,
+def speed_locus_plot(locus, k: int | None = None, label_speeds_kmh=None, ax=None, title=None,
                      xlim=None, ylim=None, **kwargs):
     """Speed locus in the complex plane, drawn by :func:`control.pole_zero_plot`.
 
@@ -40,7 +40,8 @@ def speed_locus_plot(locus, k: int | None = 8, label_speeds_kmh=None, ax=None, t
     locus : SpeedLocus
         From :func:`articss.stability.locus.speed_locus`.
     k : int or None
-        Draw the ``k`` least damped branches (default 8); ``None`` draws all of them.
+        Draw the ``k`` least damped branches; ``None`` (default, as
+        ``control.pole_zero_plot``) draws all of them.
     label_speeds_kmh : sequence of float, optional
         Speeds (km/h) at which to mark and label each drawn branch; default four speeds
         spread over the range.
@@ -72,8 +73,9 @@ def speed_locus_plot(locus, k: int | None = 8, label_speeds_kmh=None, ax=None, t
     import control
     import matplotlib.pyplot as plt
 
-    if k is None:
-        cols = locus.upper_branches()
+    if k is None:  # every branch, as control.pole_zero_plot(locus) draws them (the axes
+        # show the upper half plane: the conjugate members lie below it)
+        cols = np.arange(locus.eigenvalues.shape[1])
     else:
         cols = np.array(locus.least_damped(k).branches, dtype=int)
     loci = locus.eigenvalues[:, cols]

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..checks import KMH, check_frequency_grid, check_speed, positive_scalar
-from ..compat import moved_names
+from ..compat import moved_names, renamed_keyword
 from ..consist import Consist
 from ..parallel import limited_blas
 from ..plotting.ride import dropout_bode_plot
@@ -51,8 +51,9 @@ class Dropout:
     magnitude: float
 
 
-def dropout_frequencies(consist: Consist, speed: float, n_max: int = 6, f_max: float = 50.0,
-                        decimals: int | None = None) -> dict[int, dict[str, list[float]]]:
+def dropout_frequencies(consist: Consist, speed: float, n_max: int = 6, f_max_hz: float = 50.0,
+                        decimals: int | None = None, *, f_max: float | None = None
+                        ) -> dict[int, dict[str, list[float]]]:
     """Dropout frequencies of car bounce and pitch, eq. 3-28/3-29, for every car.
 
     Bounce: ``n V / (2 (d_f + d_r))`` and ``n V / (2 (s_f + s_r))`` for odd n; pitch: the
@@ -68,12 +69,14 @@ def dropout_frequencies(consist: Consist, speed: float, n_max: int = 6, f_max: f
         Forward speed (m/s), > 0.
     n_max : int
         Largest multiple n.
-    f_max : float
-        Frequencies above ``f_max`` (Hz) are left out (the report's 0-50 Hz band).
+    f_max_hz : float
+        Frequencies above ``f_max_hz`` (Hz) are left out (the report's 0-50 Hz band).
     decimals : int, optional
         Round each base frequency ``V/(2 L)`` to this many decimals before multiplying by n,
         as the report evidently did (Table 3-4 is reproduced exactly with ``speed=83.3``,
         ``decimals=2``).
+    f_max : float, optional
+        Deprecated name of ``f_max_hz`` (``FutureWarning``; an error in the next release).
 
     Returns
     -------
@@ -84,9 +87,10 @@ def dropout_frequencies(consist: Consist, speed: float, n_max: int = 6, f_max: f
     v = check_speed(speed, "dropout_frequencies(speed)")
     if isinstance(n_max, bool) or not isinstance(n_max, (int, np.integer)) or n_max < 1:
         raise ValueError(f"n_max must be an integer >= 1, got {n_max!r}")
-    positive_scalar(f_max, "f_max (Hz)")
+    f_max_hz = renamed_keyword("dropout_frequencies", "f_max", "f_max_hz", f_max, f_max_hz, 50.0)
+    positive_scalar(f_max_hz, "f_max_hz (Hz)")
     out: dict[int, dict[str, list[float]]] = {}
-    lim = f_max * (1 + 1e-9)
+    lim = f_max_hz * (1 + 1e-9)
     for car in consist.cars:
         t = consist.truck(car.trucks[0])
         base_w = v / (2 * (t.values["d_f"] + t.values["d_r"]))
@@ -349,7 +353,7 @@ def dropout_response(vmodel, speed: float, outputs, f_hz, order: int = 6,
     # Enough multiples n to reach the top of the grid for the longest support spacing.
     longest = max(c.length for c in vmodel.consist.cars)
     n_max = int(np.ceil(f[-1] * 2 * longest / v)) + 1
-    analytic = dropout_frequencies(vmodel.consist, v, n_max=n_max, f_max=float(f[-1]))
+    analytic = dropout_frequencies(vmodel.consist, v, n_max=n_max, f_max_hz=float(f[-1]))
     ana_out, det_out = {}, {}
     H = exact.frdata  # (n_out, 1, nf)
     for i, name in enumerate(names):

@@ -22,7 +22,7 @@ import control
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..checks import KMH, warn_if_kmh
+from ..checks import KMH, intended_speeds, warn_if_kmh, warn_if_ms_as_kmh
 from ..models.speed_families import as_speed_model
 from ..parallel import blas_limits
 from ..plotting.stability import damping_plot, speed_locus_plot
@@ -264,14 +264,19 @@ class SpeedLocus(control.PoleZeroData):
         sel = tuple(int(j) for j in cand[: int(k)])
         return LeastDamped(self.speeds, sel, freq[:, list(sel)], zeta[:, list(sel)])
 
-    def plot(self, k: int | None = 8, label_speeds_kmh=None, ax=None, title=None,
+    def plot(self, k: int | None = None, label_speeds_kmh=None, ax=None, title=None,
              xlim=None, ylim=None, **kwargs):
         """Speed locus in the complex plane: :func:`articss.plotting.speed_locus_plot`.
+
+        ``control.root_locus_plot(sl)`` calls this method and ``control.pole_zero_plot(sl)``
+        draws the loci itself: all three draw every branch by default (before issue 25 this
+        method and ``root_locus_plot`` drew 8); ``k=`` selects the least damped.
 
         Parameters
         ----------
         k : int or None
-            Draw the ``k`` least damped branches (default 8); ``None`` draws all of them.
+            Draw the ``k`` least damped branches; ``None`` (default) draws all of them, as
+            ``control.pole_zero_plot(sl)`` does.
         label_speeds_kmh : sequence of float, optional
             Speeds (km/h) at which to mark and label each drawn branch.
         ax : matplotlib.axes.Axes, optional
@@ -401,7 +406,8 @@ def _crossings(speeds: np.ndarray, lam: np.ndarray, tol: float) -> tuple[Crossin
     return tuple(out)
 
 
-def speed_locus(model, speeds, name: str | None = None, tol: float = 1e-7) -> SpeedLocus:
+def speed_locus(model, speeds=None, name: str | None = None, tol: float = 1e-7, *,
+                speeds_kmh=None) -> SpeedLocus:
     """Eigenvalues of ``model`` over forward speed, tracked into continuous branches.
 
     For the lateral model (and closed-loop models from :func:`articss.design.closed_loop`)
@@ -417,27 +423,42 @@ def speed_locus(model, speeds, name: str | None = None, tol: float = 1e-7) -> Sp
         callable ``V (m/s) -> control.StateSpace`` (e.g. a loop closed with
         ``control.feedback``).
     speeds : array_like
-        Forward speeds (m/s), > 0, increasing (a :class:`~articss.checks.SpeedUnitWarning`
-        above 170 m/s: km/h?). Branch tracking needs steps small enough that
-        eigenvalues move less than their spacing (50-100 points over 50-500 km/h suffice for
-        the baseline lateral model).
+        Forward speeds (m/s, the SI unit of every unmarked speed), > 0, increasing (a
+        :class:`~articss.checks.SpeedUnitWarning` above 170 m/s: km/h?). Branch tracking
+        needs steps small enough that eigenvalues move less than their spacing (50-100 points
+        over 50-500 km/h suffice for the baseline lateral model). Exactly one of ``speeds``
+        and ``speeds_kmh``.
     name : str, optional
         Name used in plot titles (default from the model).
     tol : float
         Real part (1/s) above which an eigenvalue counts as unstable (filters the rounding
         on exactly-zero eigenvalues).
+    speeds_kmh : array_like, optional
+        The speeds in km/h instead (as ``critical_speed``'s ``vmin_kmh``/``vmax_kmh``).
 
     Returns
     -------
     SpeedLocus
+        ``speeds`` in m/s (``speeds_kmh`` in km/h) whichever was given.
     """
-    v = np.asarray(speeds, dtype=float).ravel()
+    if (speeds is None) == (speeds_kmh is None):
+        raise ValueError("speed_locus: give exactly one of speeds (m/s) and speeds_kmh=")
+    raw = speeds if speeds_kmh is None else speeds_kmh
+    unit = "m/s" if speeds_kmh is None else "km/h"
+    v = np.asarray(raw, dtype=float).ravel()
     if v.size < 2 or not np.all(np.isfinite(v)) or np.any(v <= 0) or np.any(np.diff(v) <= 0):
-        raise ValueError("speeds must be at least two finite, increasing values > 0 (m/s)")
-    warn_if_kmh(v, "speed_locus(speeds)")
+        raise ValueError(f"speeds must be at least two finite, increasing values > 0 ({unit})")
+    if speeds_kmh is None:
+        warn_if_kmh(v, "speed_locus(speeds)")
+    else:
+        warn_if_ms_as_kmh(v[[0, -1]], "speed_locus(speeds_kmh)")
+        v = v * KMH
     A_of, default_name = _state_matrix_fn(model)
     lams, vecs = [], []
-    with blas_limits():
+    import contextlib
+
+    # speeds from km/h are asked for, also past the record (the callable's exports are quiet)
+    with blas_limits(), intended_speeds() if speeds_kmh is not None else contextlib.nullcontext():
         for vi in v:
             lam, vec = np.linalg.eig(A_of(vi))
             lams.append(lam)
