@@ -105,3 +105,66 @@ def test_track_export_states_are_named_for_what_they_are(kind):
     B = np.asarray(sys.B)[:n, :MiD.shape[1]]  # (the force inputs follow the track's)
     np.testing.assert_allclose(B, MiD, atol=1e-12 * np.abs(MiD).max())
     assert not np.any(B[~reached])
+
+
+def _lateral3(**values):
+    return articss.lateral_model(articss.articulated(
+        3, params=articss.load_parameters(**values)))
+
+
+def test_track_displacement_reaches_body_acceleration_through_the_primary_dampers():
+    # docs/python-control.md, "Direct feedthrough": two viscous dampers in a row (c_pz, then
+    # the secondary ones) pass a track displacement into a body acceleration at every
+    # frequency, so the unweighted H2 norm is infinite; a track filter makes it finite
+    V, out = 300 * KMH, "car2_floor_y_acc"
+    spec = articss.ride.track.track_spectrum("erri-low", "alignment")
+    feed = {}
+    for c_pz in (None, 0.0):
+        lat = _lateral3() if c_pz is None else _lateral3(c_pz=0.0)
+        free = lat.state_space(V, delay="none", outputs=[out])  # one input per wheelset
+        ws = [i for i, s in enumerate(free.input_labels) if s.endswith("_y_track")]
+        d = free.D[0, ws]
+        feed[c_pz] = d
+        # independent: the exact-delay frequency response far above the modes is the sum of
+        # the wheelsets' feedthroughs, each delayed: its mean square over a wide band is
+        # sum |D_k|^2 (the cross terms oscillate with the delays and average out)
+        w = 2 * np.pi * np.linspace(300.0, 600.0, 601)
+        H = lat.frequency_response(V, omega=w, outputs=[out], inputs="track_alignment")
+        ms = float(np.mean(np.abs(H.frdata[0, 0]) ** 2))
+        G = lat.state_space(V, delay="pade", order=6, outputs=[out])[out, "track_alignment"]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # python-control warns on the infinite norm
+            n2 = ct.norm(G, 2)
+        if c_pz is None:
+            assert len(d) == 8 and np.all(np.abs(d) > 0.1)  # (m/s^2)/m per wheelset
+            # an even-order Padé block tends to +1: the export's D is the sum
+            assert G.D[0, 0] == pytest.approx(np.sum(d), rel=1e-9)
+            assert ms == pytest.approx(np.sum(d**2), rel=0.1)
+            assert G.D[0, 0] == pytest.approx(3.54, abs=0.01) and np.isinf(n2)
+        else:
+            assert len(d) == 8
+            np.testing.assert_array_equal(d, 0.0)
+            assert ms < 1e-3 * np.sum(feed[None] ** 2)  # decays: no feedthrough
+            assert G.D[0, 0] == 0.0 and np.isfinite(n2)
+        P = lat.state_space(V, delay="pade", order=6, outputs=[out], forces=False,
+                            prefilter=spec.shaping_filter(V))
+        assert P.D[0, 0] == 0.0 and np.isfinite(articss.ride.norms.h2_norm(P))
+
+
+def test_vertical_body_acceleration_has_the_same_feedthrough():
+    # c_pz then c_sz: the vertical export's car-body acceleration follows z_track directly
+    V, out = 300 * KMH, "car2_z_acc"
+    vm = articss.vertical_model(articss.articulated(3))
+    G = vm.state_space(V, delay="pade", order=6, outputs=[out])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert np.isinf(ct.norm(G, 2))
+    assert G.D[0, 0] == pytest.approx(201.0, rel=0.01)  # (m/s^2)/m
+    w = 2 * np.pi * np.linspace(300.0, 600.0, 601)
+    H = vm.frequency_response(V, omega=w, outputs=[out])
+    free = vm.state_space(V, delay="none", outputs=[out])
+    assert np.mean(np.abs(H.frdata[0, 0]) ** 2) == pytest.approx(np.sum(free.D**2), rel=0.1)
+    spec = articss.ride.track.track_spectrum("erri-low", "vertical")
+    P = vm.state_space(V, delay="pade", order=6, outputs=[out], prefilter=spec.shaping_filter(V))
+    assert P.D[0, 0] == 0.0
+    assert articss.ride.norms.h2_norm(P) == pytest.approx(0.208, abs=0.001)  # m/s^2

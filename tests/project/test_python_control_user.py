@@ -110,3 +110,15 @@ def test_h2_norm_matches_articss_norms(lat):
     assert norms.h2_norm(chain) == pytest.approx(h2_articss, rel=1e-8)
     pytest.importorskip("slycot")
     assert ct.norm(chain, 2) == pytest.approx(h2_articss, rel=1e-6)
+
+
+def test_the_guide_names_only_calls_of_the_installed_python_control():
+    # docs/python-control.md is read beside the installed version (0.10.2 has no ct.dss)
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).parents[2] / "docs" / "python-control.md").read_text()
+    named = set(re.findall(r"\b(?:ct|control)\.([A-Za-z_]\w*)", text))
+    assert {"lqr", "frequency_response", "interconnect", "norm"} <= named
+    assert sorted(n for n in named if not hasattr(ct, n)) == []
+    assert "articss.parallel" in text and "blas_limits()" in text
