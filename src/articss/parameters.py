@@ -40,6 +40,7 @@ __all__ = [
     "named_set_path",
     "NAMED_SETS",
     "BASE_KEYS",
+    "OPTION_KEYS",
     "UNITS",
     "INHERIT",
     "SECTION_SPEC",
@@ -89,6 +90,11 @@ _SPEC: dict[str, tuple[str, str, str]] = {
     "k_jtm": ("N m/rad", "male joint-to-truck yaw stiffness", "nonneg"),
     "c_jtf": ("N m s/rad", "female joint-to-truck yaw damping", "nonneg"),
     "c_jtm": ("N m s/rad", "male joint-to-truck yaw damping", "nonneg"),
+    # Read by the series-damper model only (articss.models.series_dampers); 0: none.
+    "k_series_yaw": ("N m/rad", "stiffness in series with each yaw damper (0: none)",
+                     "nonneg"),
+    "k_series_pz": ("N/m", "stiffness in series with each primary vertical damper, per axle "
+                    "box (0: none)", "nonneg"),
     "k_s": ("N/m", "joint-to-truck vertical stiffness", "nonneg"),
     "c_s": ("N s/m", "joint-to-truck vertical damping", "nonneg"),
     "k_cx": ("N m/rad", "inter-car roll stiffness", "nonneg"),
@@ -179,14 +185,17 @@ CAR_KEYS = frozenset(
 TRUCK_KEYS = frozenset(
     (
         "m_t m_w i_tx i_tz i_ty i_wx i_wy i_wz k_px k_py k_pz c_px c_py c_pz k_sy c_sy "
-        "k_sz c_sz k_jtf k_jtm c_jtf c_jtm k_s c_s f11 f12 f22 f33 conicity delta gamma "
-        "delta0 w_app r0 a b p d_f d_r h3 h4 a_tf a_tr"
+        "k_sz c_sz k_jtf k_jtm c_jtf c_jtm k_series_yaw k_series_pz k_s c_s f11 f12 f22 f33 "
+        "conicity delta gamma delta0 w_app r0 a b p d_f d_r h3 h4 a_tf a_tr"
     ).split()
 )
 JOINT_KEYS = frozenset({"m_j"})
 _ELEMENT_KEYS = {"car": CAR_KEYS, "truck": TRUCK_KEYS, "joint": JOINT_KEYS}
 
 BASE_KEYS = frozenset(k for k in _SPEC if k not in INHERIT)
+#: Keys of an element option that the pure-damper models do not read (their derivatives are
+#: zero by construction; :mod:`articss.models.series_dampers` reads them).
+OPTION_KEYS = frozenset({"k_series_yaw", "k_series_pz"})
 UNITS: Mapping[str, str] = MappingProxyType({k: v[0] for k, v in _SPEC.items()})
 #: Every base key: ``(unit, description, rule)``, rule ``"pos"`` (> 0), ``"nonneg"`` (>= 0)
 #: or ``"any"``.

@@ -26,6 +26,7 @@ from articss.checks import KMH
 from articss.compat import DeprecatedAttribute
 from articss.models import feedback as closedloop
 from articss.models.base import FirstOrder, FirstOrderForm, FirstOrderModel, SecondOrderModel
+from articss.models.series_dampers import series_damper_model
 from articss.stability import locus, modal
 from articss.stability import search as stability
 
@@ -62,11 +63,12 @@ def kinds():
     return {"lateral": lat, "vertical": articss.vertical_model(c),
             "closed_loop": closedloop.closed_loop(lat, K), "hand_made": _hand_made(),
             "output_feedback": closedloop.OutputFeedbackLoop(lat, ctrl, YAW),
-            "speed_family": family}
+            "speed_family": family,
+            "series_dampers": series_damper_model(lat, 1.5e7)}
 
 
 SECOND = ["lateral", "vertical", "closed_loop", "hand_made"]
-FIRST = ["output_feedback", "speed_family"]
+FIRST = ["output_feedback", "speed_family", "series_dampers"]
 KINDS = SECOND + FIRST
 
 

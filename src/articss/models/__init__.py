@@ -101,6 +101,10 @@ from .lateral import (
 from .lateral_outputs import (
     make_outputs,
 )
+from .series_dampers import (
+    SeriesDamperLateral,
+    series_damper_model,
+)
 from .speed_families import (
     CENTRAL_STEP,
     FamilyError,
@@ -181,6 +185,8 @@ __all__ = [
     "first_order_response",
     "feedback_frd",
     "Descriptor",
+    "SeriesDamperLateral",
+    "series_damper_model",
     "DescriptorResponse",
     "LateralOptions",
     "LateralModel",

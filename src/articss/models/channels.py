@@ -18,7 +18,7 @@ import numpy as np
 from ..checks import check_speed
 from ..signals import signal_name
 
-__all__ = ["OutputSet", "OutputTerms", "TrackInputs"]
+__all__ = ["OutputSet", "OutputTerms", "TrackInputs", "vehicle_outputs"]
 
 
 @dataclass(frozen=True)
@@ -446,3 +446,53 @@ class TrackInputs:
         if self.D2 is not None:
             out = out + self.D2 * v
         return out
+
+
+def vehicle_outputs(terms, A, B, MiD, n):
+    """Output matrices of a vehicle part whose states start ``[q, q' - M^-1 D u]``.
+
+    Parameters
+    ----------
+    terms : OutputTerms
+        The requested outputs.
+    A, B : numpy.ndarray
+        The vehicle part (``N >= 2 n`` states; rows ``n:2n`` give ``q''`` less ``M^-1 D u'``).
+    MiD : numpy.ndarray
+        ``M^-1 D``.
+    n : int
+        Number of coordinates.
+
+    Returns
+    -------
+    Cv, Dv, Dd, Ddd : numpy.ndarray
+        ``y = Cv x + Dv u + Dd u' + Ddd u''``.
+    """
+    acc_A, acc_B = A[n:2 * n], B[n:2 * n]
+    n_out, m = len(terms.names), B.shape[1]
+    Cv = np.zeros((n_out, A.shape[0]))
+    Dv = np.zeros((n_out, m))
+    Dd = np.zeros((n_out, m))
+    Ddd = np.zeros((n_out, m))
+    for i in range(n_out):
+        if terms.pure[i]:  # one row, one derivative order (the vertical model's outputs)
+            o, order = terms.rows[i], terms.orders[i]
+            if order == 0:
+                Cv[i, :n] = o
+            elif order == 1:
+                Cv[i, n:2 * n] = o
+                Dv[i] = o @ MiD
+            else:
+                Cv[i] = o @ acc_A
+                Dv[i] = o @ acc_B
+                Dd[i] = o @ MiD
+            continue
+        q0, q1, q2 = terms.Q[:, i]
+        w0, w1, w2 = terms.W[:, i]
+        # q' = x2 + M^-1 D u;  q'' = x2' + M^-1 D u' = A[n:2n] x + B[n:2n] u + M^-1 D u'
+        Cv[i, :n] = q0
+        Cv[i, n:2 * n] = q1
+        Cv[i] += q2 @ acc_A
+        Dv[i] = q1 @ MiD + q2 @ acc_B + w0
+        Dd[i] = q2 @ MiD + w1
+        Ddd[i] = w2
+    return Cv, Dv, Dd, Ddd

@@ -380,6 +380,21 @@ class LateralModel(SecondOrderModel):
         """
         return dict(self._suspension)
 
+    def primary_roll_rows(self) -> dict:
+        """Deflection and force rows of each wheelset's primary roll element (``c_pz``).
+
+        The deflection row holds track coordinates too (indices ``>= n_dof``: the track
+        inputs, in the order of :meth:`track_inputs`): the wheelset's roll follows the track.
+
+        Returns
+        -------
+        dict
+            ``{(truck number, wheelset 1 or 2): (row, force row, lever)}``; the element's
+            stiffness and damping are ``lever * k_pz`` and ``lever * c_pz`` (``lever = 2 b^2``,
+            m², two axle boxes at +-b).
+        """
+        return dict(self._primary_roll)
+
     # ------------------------------------------------------------------ assembly
     def _bodies(self, asm: Assembler):
         c = self.consist
@@ -420,6 +435,7 @@ class LateralModel(SecondOrderModel):
         self._parts = {"trucks": trucks, "wheelsets": wheelsets, "cars": cars,
                        "joints": joints}
         self._suspension: dict[int, dict] = {}
+        self._primary_roll: dict[tuple[int, int], tuple] = {}
 
         every = max(1, len(c.trucks) // 20)  # progress at most ~40 times over the two loops
         for i, t in enumerate(c.trucks):
@@ -434,7 +450,7 @@ class LateralModel(SecondOrderModel):
                 wb = wheelsets[(t.number, k)]
                 asm.mass(v["m_w"], wb.y)
                 asm.mass(v["i_wz"], wb.yaw)
-                self._primary(asm, v, tb, wb, x)
+                self._primary_roll[(t.number, k)] = self._primary(asm, v, tb, wb, x)
                 self._creep(asm, v, wb)
         for j in c.joints:
             asm.mass(j.mass, joints[j.number])
@@ -461,7 +477,7 @@ class LateralModel(SecondOrderModel):
         for cp in c.couplers:
             self._coupler(asm, cp, cars)
 
-    def _primary(self, asm, v, tb: _Body, wb: _Body, x: float) -> None:
+    def _primary(self, asm, v, tb: _Body, wb: _Body, x: float) -> tuple:
         # Two axle boxes per wheelset at +-b: lateral 2 k_py, yaw 2 k_px b^2, roll 2 k_pz b^2.
         lat = combine((1.0, tb.point(x, v["h4"])), (-1.0, wb.y))
         asm.spring(2 * v["k_py"], 2 * v["c_py"], lat)
@@ -470,6 +486,7 @@ class LateralModel(SecondOrderModel):
         roll = combine((1.0, wb.roll), (-1.0, tb.roll))
         jf = None if self.options.wheelset_roll == "consistent" else combine((-1.0, tb.roll))
         asm.spring(2 * v["k_pz"] * b2, 2 * v["c_pz"] * b2, roll, jf)
+        return roll, (roll if jf is None else jf), 2 * b2
 
     def _creep(self, asm, v, wb: _Body) -> None:
         """Kalker linear creep and gravitational stiffness of one wheelset (eq. 2-3..2-7).
@@ -587,6 +604,8 @@ def lateral_model(consist: Consist, options: LateralOptions | None = None, *,
     Returns
     -------
     LateralModel
+        Pure dampers; a consist with ``k_series_yaw`` or ``k_series_pz > 0`` warns (its
+        series stiffness is :func:`articss.models.series_dampers.series_damper_model`'s).
 
     Examples
     --------
@@ -601,6 +620,16 @@ def lateral_model(consist: Consist, options: LateralOptions | None = None, *,
         options = LateralOptions(**kw)
     if not isinstance(consist, Consist):
         raise TypeError(f"lateral_model needs a Consist, got {type(consist).__name__}")
+    if any(t.values.get(k, 0.0) > 0 for t in consist.trucks
+           for k in ("k_series_yaw", "k_series_pz")):
+        import warnings
+
+        from ..checks import user_stacklevel
+
+        # not silent: the series stiffness adds one state per damper, a first-order model
+        warnings.warn("k_series_yaw/k_series_pz > 0: this lateral model has pure dampers; "
+                      "articss.models.series_dampers.series_damper_model(consist) puts the "
+                      "series stiffness in", UserWarning, stacklevel=user_stacklevel())
     return LateralModel(consist, options, progress=progress)
 
 

@@ -53,6 +53,7 @@ import numpy as np
 from ..checks import check_speed, user_stacklevel
 from ..parallel import blas_limits
 from ..signals import signal_name, signal_names
+from .channels import vehicle_outputs
 from .delays import delay_cascade_matrices, pade_phase_error, pade_phase_limit, series_matrices
 
 __all__ = ["track_source", "vehicle_parts", "prefilter_matrices", "track_state_space",
@@ -675,39 +676,14 @@ def vehicle_parts(model, speed, track, terms):
     MiD = Mi @ D
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ K, -Mi @ C]])
     B = np.vstack([MiD, Mi @ (track.E - C @ MiD)])
-    n_out, m = len(terms.names), len(track.names)
-    Cv = np.zeros((n_out, 2 * n))
-    Dv = np.zeros((n_out, m))
-    Dd = np.zeros((n_out, m))
-    Ddd = np.zeros((n_out, m))
-    for i in range(n_out):
-        if terms.pure[i]:  # one row, one derivative order (the vertical model's outputs)
-            o, order = terms.rows[i], terms.orders[i]
-            if order == 0:
-                Cv[i, :n] = o
-            elif order == 1:
-                Cv[i, n:] = o
-                Dv[i] = o @ MiD
-            else:
-                Cv[i] = o @ A[n:]
-                Dv[i] = o @ B[n:]
-                Dd[i] = o @ MiD
-            continue
-        q0, q1, q2 = terms.Q[:, i]
-        w0, w1, w2 = terms.W[:, i]
-        # q' = x2 + M^-1 D u;  q'' = x2' + M^-1 D u' = A[n:] x + B[n:] u + M^-1 D u'
-        Cv[i, :n] = q0
-        Cv[i, n:] = q1
-        Cv[i] += q2 @ A[n:]
-        Dv[i] = q1 @ MiD + q2 @ B[n:] + w0
-        Dd[i] = q2 @ MiD + w1
-        Ddd[i] = w2
+    Cv, Dv, Dd, Ddd = vehicle_outputs(terms, A, B, MiD, n)
     return A, B, Cv, Dv, Dd, Ddd, MiD
 
 
 def track_state_space(model, speed, delay: str = "none", order: int | None = None, outputs=None,
                       prefilter=None, forces: bool = False, name: str | None = None, *,
-                      band_hz: float | None = None, phase_tol: float = DEFAULT_PHASE_TOL):
+                      band_hz: float | None = None, phase_tol: float = DEFAULT_PHASE_TOL,
+                      parts=None):
     """Named ``control.StateSpace`` of a model driven by its track (and force) inputs.
 
     Parameters
@@ -737,6 +713,11 @@ def track_state_space(model, speed, delay: str = "none", order: int | None = Non
         if the order does not cover it.
     phase_tol : float
         Phase-error bound (rad) of the band.
+    parts : callable, optional
+        ``(model, speed, track, terms) -> (A, B, Cv, Dv, Dd, Ddd, MiD, state names)``: a
+        vehicle part with more states than ``[q, q' - M^-1 D u]`` after them (a damper's
+        series stiffness, :mod:`articss.models.series_dampers`); default
+        :func:`vehicle_parts`.
 
     Returns
     -------
@@ -776,9 +757,12 @@ def track_state_space(model, speed, delay: str = "none", order: int | None = Non
     elif order is not None or band_hz is not None:
         raise ValueError("order and band_hz apply to delay='pade' only (the delay-free export "
                          "has no Padé blocks)")
-    A_v, B_v, C_v, D_v, D_d, D_dd, MiD = vehicle_parts(model, v, track, terms)
+    if parts is None:
+        A_v, B_v, C_v, D_v, D_d, D_dd, MiD = vehicle_parts(model, v, track, terms)
+        states_v = track_state_names(model.dof_labels, MiD)
+    else:
+        A_v, B_v, C_v, D_v, D_d, D_dd, MiD, states_v = parts(model, v, track, terms)
     As, Bs, Cs, Ds, states_s, inputs = track_source(track, v, delay, order, prefilter)
-    states_v = track_state_names(model.dof_labels, MiD)
     # y = Cv xv + Dv u + Dd u' + Ddd u'' with u = Cs xs + Ds w,
     # u' = Cs As xs + Cs Bs w + Ds w',  u'' = Cs As^2 xs + Cs As Bs w + Cs Bs w' + Ds w''.
     second = bool(np.any(D_dd))
@@ -812,7 +796,7 @@ def track_state_space(model, speed, delay: str = "none", order: int | None = Non
         MiF = model.mass_inverse() @ F
         n = model.n_dof
         Bf = np.zeros((A.shape[0], F.shape[1]))
-        Bf[ns + n:] = MiF
+        Bf[ns + n:ns + 2 * n] = MiF  # further vehicle states (series dampers) see no force
         Df = np.zeros((len(names), F.shape[1]))
         for i in range(len(names)):
             if terms.pure[i]:

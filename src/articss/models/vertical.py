@@ -553,6 +553,15 @@ def vertical_model(consist: Consist, options: VerticalOptions | None = None, *,
         options = VerticalOptions(**kw)
     if not isinstance(consist, Consist):
         raise TypeError(f"vertical_model needs a Consist, got {type(consist).__name__}")
+    if any(t.values.get("k_series_pz", 0.0) > 0 for t in consist.trucks):
+        import warnings
+
+        from ..checks import user_stacklevel
+
+        # not silent: only the lateral model has the series element (models.series_dampers)
+        warnings.warn("k_series_pz > 0: the vertical model has pure primary dampers (the "
+                      "series stiffness is articss.models.series_dampers', lateral only)",
+                      UserWarning, stacklevel=user_stacklevel())
     return VerticalModel(consist, options, extra_points)
 
 

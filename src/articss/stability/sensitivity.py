@@ -32,7 +32,7 @@ from ..checks import KMH
 from ..compat import moved_names
 from ..consist import Consist
 from ..models.factory import ModelPoint
-from ..parameters import BASE_KEYS, INHERIT, SECTION_SPEC, UNITS, Parameters
+from ..parameters import BASE_KEYS, INHERIT, OPTION_KEYS, SECTION_SPEC, UNITS, Parameters
 from ..plotting.stability import tornado_plot
 from ..results import csv_text, result_dict
 from .search import critical_speed
@@ -182,7 +182,8 @@ class SensitivityResult:
 
 
 def _default_keys(consist: Consist) -> list[str]:
-    keys = sorted(BASE_KEYS) + sorted(INHERIT)
+    # option keys (a series stiffness) are not in the model these derivatives are taken of
+    keys = sorted(BASE_KEYS - OPTION_KEYS) + sorted(INHERIT)
     p = consist.params
     if any(c.kind == "conventional" for c in consist.cars):
         keys += [f"conventional.{k}" for k in sorted(p.section("conventional"))]
