@@ -286,6 +286,16 @@ def results():
         "articss.studies.hunting.HuntingResult": articss.studies.quasi_linear_hunting(
             table, articss.ModelPoint(n_cars=2), [1.0, 3.0], n_jobs=1),
     })
+    wc = articss.contact.wheelset_contact(parse_contact("S1002/60E1/40").table(roll=True))
+    ccr = articss.curving.curve_contact(c3, 4000.0, "S1002/60E1/40", cant_deficiency_m=0.0)
+    out.update({
+        "articss.contact.wheelset.WheelsetContact": wc,
+        "articss.contact.wheelset.WheelsetForces": articss.contact.wheelset_forces(
+            wc, 0.002, 0.0, axle_load_n=1.6e5),
+        "articss.curving.results.ContactCurvingResult": ccr,
+        "articss.curving.results.ContactWheelsetCurving": ccr.wheelsets[0],
+        "articss.curving.results.WheelCurving": ccr.wheelsets[0].wheels[0],
+    })
     return out
 
 

@@ -153,9 +153,9 @@ def test_ride_h2_names_and_agreement(vertical3):
     for k in ref:
         assert r.rms[k] == pytest.approx(ref[k], rel=1e-6)
     # Unweighted: the exact-delay PSD integral agrees within the Padé accuracy.
-    u = design.ride_h2(vertical3, V300, spec, ["car2.z_acc"]).rms["car2.z_acc"]
+    u = design.ride_h2(vertical3, V300, spec, ["car2.z_acc"]).rms["car2_z_acc"]
     exact = rms(vertical3, V300, spec, ["car2.z_acc"], band=(0, 200), n_points=40001)
-    assert u == pytest.approx(exact["car2.z_acc"], rel=0.01)
+    assert u == pytest.approx(exact["car2_z_acc"], rel=0.01)
 
 
 def test_ride_h2_raises_instead_of_inf(vertical3):

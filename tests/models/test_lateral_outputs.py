@@ -272,7 +272,7 @@ def test_crosslevel_conversion_and_psd(lat):
     with pytest.raises(ValueError, match="signal"):
         response_psd(lat, V250, spec, f, ["car5.floor_y_acc"], signal="z_track")
     rms = h2_rms(lat, V250, spec, ["car5.floor_y_acc"], signal="track_alignment")
-    assert 0 < rms["car5.floor_y_acc"] < np.inf
+    assert 0 < rms["car5_floor_y_acc"] < np.inf
 
 
 # ---------------------------------------------------------------------- vertical unchanged

@@ -108,6 +108,9 @@ KWARG_CALLS = {
         articss.articulated(1), no_such_option=1),
     "articss.models.vertical.vertical_model": lambda: articss.vertical_model(
         articss.articulated(1), no_such_option=1),
+    # python-control's StateSpace keywords (states=, name= ...) pass through; it refuses others
+    "articss.models.track_input.PadeStateSpace.__init__":
+        lambda: articss.models.track_input.PadeStateSpace(*([[0.0]],) * 4, no_such_option=1),
     "articss.parameters.Parameters.replace": lambda: articss.load_parameters().replace(
         no_such_key=1.0),
     "articss.parameters.load_parameters": lambda: articss.load_parameters(no_such_key=1.0),

@@ -14,6 +14,7 @@ from articss.ride import weighting as ride
 from articss.ride.comfort import lateral_spectra, mean_comfort
 from articss.ride.response import h2_rms, random_response, response_psd, rms, third_octave_response
 from articss.ride.track import ERRICrossLevelSpectrum, track_spectrum
+from articss.signals import signal_name
 
 V250 = 250 / 3.6
 V300 = 300 / 3.6
@@ -42,7 +43,7 @@ def test_combination_is_the_sum_of_single_signal_psds(lat3, erri):
     assert both.signals == ("track_alignment", "track_crosslevel")
     # and the mean squares add (uncorrelated signals): RMS, Wd RMS, third octaves
     r, ra, rc = (x.rms((0.0, 30.0)) for x in (both, a, c))
-    for o in OUTS:
+    for o in map(signal_name, OUTS):
         assert r[o] ** 2 == pytest.approx(ra[o] ** 2 + rc[o] ** 2, rel=1e-12)
     t = third_octave_response(lat3, V250, erri, OUTS, 1.0, 20.0, n_points=2001)
     ta = third_octave_response(lat3, V250, erri["track_alignment"], OUTS, 1.0, 20.0,
@@ -66,7 +67,7 @@ def test_crosslevel_height_difference_is_converted_with_the_semi_gauge(lat3):
                   signal="track_crosslevel")
     h_phi = h2_rms(lat3, V250, phi, OUTS[:1], order=4, weighting="Wd",
                    signal="track_crosslevel")
-    assert h_dz[OUTS[0]] == pytest.approx(h_phi[OUTS[0]], rel=1e-10)
+    assert h_dz[signal_name(OUTS[0])] == pytest.approx(h_phi[signal_name(OUTS[0])], rel=1e-10)
     # an angle spectrum is used as given: b0 = 0.75 m instead of a differs by (a/b0)^2
     b0 = dataclasses.replace(dz, quantity="angle")
     r_b0 = response_psd(lat3, V250, b0, f, OUTS, signal="track_crosslevel")
@@ -78,8 +79,8 @@ def test_vertical_calls_unchanged():
     vm = vertical_model(articss.articulated(3))
     spec = track_spectrum("erri-low")
     r = rms(vm, V300, spec, ["car2.z_acc", "joint2.z_acc"])
-    assert r["car2.z_acc"] == pytest.approx(0.2080224838416076, rel=1e-12)
-    assert r["joint2.z_acc"] == pytest.approx(0.4281325020354144, rel=1e-12)
+    assert r["car2_z_acc"] == pytest.approx(0.2080224838416076, rel=1e-12)
+    assert r["joint2_z_acc"] == pytest.approx(0.4281325020354144, rel=1e-12)
     f = np.linspace(0.0, 50.0, 501)
     one = response_psd(vm, V300, spec, f, ["car2.z_acc"])
     mapped = response_psd(vm, V300, {"z_track": spec}, f, ["car2.z_acc"])
@@ -109,12 +110,13 @@ def test_h2_norm_equals_psd_integral_lateral_wd(lat3, erri):
     integral = psd.weighted_rms("Wd", (0.0, 150.0))
     h2 = h2_rms(lat3, V250, erri, OUTS, order=6, weighting="Wd")
     for o in OUTS:
-        assert h2[o] == pytest.approx(integral[o], rel=4e-4)
+        assert h2[signal_name(o)] == pytest.approx(integral[signal_name(o)], rel=4e-4)
     # the variances of the single-signal filters add up to the combined one
     ha = h2_rms(lat3, V250, erri["track_alignment"], OUTS[:1], weighting="Wd")
     hc = h2_rms(lat3, V250, erri["track_crosslevel"], OUTS[:1], weighting="Wd",
                 signal="track_crosslevel")
-    assert h2[OUTS[0]] ** 2 == pytest.approx(ha[OUTS[0]] ** 2 + hc[OUTS[0]] ** 2, rel=1e-9)
+    o = signal_name(OUTS[0])
+    assert h2[o] ** 2 == pytest.approx(ha[o] ** 2 + hc[o] ** 2, rel=1e-9)
 
 
 # ---------------------------------------------------------------------- time = spectrum
@@ -150,7 +152,7 @@ def test_time_domain_single_signal_deterministic_is_tight(lat3, erri):
     spectral = response_psd(lat3, V250, spec, f, OUTS[:2]).rms((1.0 / T, 0.5 / dt))
     t_rms = sim.rms()
     for o in OUTS[:2]:
-        assert t_rms[o] == pytest.approx(spectral[o], rel=0.01)
+        assert t_rms[signal_name(o)] == pytest.approx(spectral[signal_name(o)], rel=0.01)
 
 
 def test_gaussian_window_rms_against_monte_carlo():

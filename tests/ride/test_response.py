@@ -16,6 +16,7 @@ from articss.ride.response import (
     third_octave_response,
 )
 from articss.ride.track import DiscreteIrregularity, track_spectrum
+from articss.signals import signal_name
 
 V300 = 300 / 3.6
 BODY = ["car1.z_acc", "car6.z_acc", "car10.z_acc", "car6.pitch_acc", "joint11.z_acc"]
@@ -45,18 +46,18 @@ def test_h2_rms_matches_exact_spectral_integral(model10, seed6):
     exact = response_psd(model10, V300, seed6, f, BODY).rms((0.0, 3000.0))
     h2 = h2_rms(model10, V300, seed6, BODY, order=6)
     for name in BODY:
-        assert h2[name] == pytest.approx(exact[name], rel=5e-3), name
+        assert h2[signal_name(name)] == pytest.approx(exact[signal_name(name)], rel=5e-3), name
     # control.norm gives the same number (one output: it is slow on 200 states)
     one = h2_rms(model10, V300, seed6, ["car6.z_acc"], order=6, method="control")
-    assert one["car6.z_acc"] == pytest.approx(h2["car6.z_acc"], rel=1e-6)
+    assert one["car6_z_acc"] == pytest.approx(h2["car6_z_acc"], rel=1e-6)
     # order 2 is visibly worse for the inner cars (the test can fail)
     h2_low = h2_rms(model10, V300, seed6, ["car6.z_acc"], order=2)
-    assert abs(h2_low["car6.z_acc"] / exact["car6.z_acc"] - 1) > 0.01
+    assert abs(h2_low["car6_z_acc"] / exact["car6_z_acc"] - 1) > 0.01
 
 
 def test_h2_weighted_is_finite_and_smaller(model10, seed6):
-    plain = h2_rms(model10, V300, seed6, ["car6.z_acc"])["car6.z_acc"]
-    wk = h2_rms(model10, V300, seed6, ["car6.z_acc"], weighting="Wk")["car6.z_acc"]
+    plain = h2_rms(model10, V300, seed6, ["car6.z_acc"])["car6_z_acc"]
+    wk = h2_rms(model10, V300, seed6, ["car6.z_acc"], weighting="Wk")["car6_z_acc"]
     assert np.isfinite(wk) and 0.3 * plain < wk < plain
 
 
@@ -78,7 +79,7 @@ def test_third_octave_adds_up(model10, seed6):
     names = ["car1.z_acc"]
     to = third_octave_response(model10, V300, seed6, names, fmin=0.5, fmax=40.0)
     lo, hi = to.bands.lower[0], to.bands.upper[-1]
-    total = rms(model10, V300, seed6, names, band=(lo, hi), n_points=20001)["car1.z_acc"]
+    total = rms(model10, V300, seed6, names, band=(lo, hi), n_points=20001)["car1_z_acc"]
     assert np.sqrt(np.sum(to.rms[0] ** 2)) == pytest.approx(total, rel=2e-3)
 
 
@@ -120,7 +121,7 @@ def test_random_track_deterministic_amplitudes(model10, seed6):
     ref = rms(model10, V300, seed6, outs, band=band, n_points=20001)
     got = r.rms()
     for name in outs:
-        assert got[name] == pytest.approx(ref[name], rel=0.01), name
+        assert got[signal_name(name)] == pytest.approx(ref[signal_name(name)], rel=0.01), name
 
 
 def test_random_track_rayleigh_within_statistical_error(model10, seed6):
@@ -131,7 +132,7 @@ def test_random_track_rayleigh_within_statistical_error(model10, seed6):
     f_k = np.arange(1, int(T / (2 * dt))) / T
     w_k = response_psd(model10, V300, seed6, f_k, [name]).psd[0] / T
     ms_ref, rel_sd = w_k.sum(), np.sqrt((w_k**2).sum()) / w_k.sum()
-    ms = r.rms()[name] ** 2
+    ms = r.rms()[signal_name(name)] ** 2
     assert abs(ms / ms_ref - 1) < 4 * rel_sd
     assert rel_sd < 0.15  # the test has teeth: a 30 % error would fail
 
@@ -201,4 +202,4 @@ def test_time_response_is_python_control_data(model10, seed6):
     assert isinstance(r, control.TimeResponseData) and r.t[0] == 0.0
     assert r.y.shape == (1, 400) and r.u.shape == (len(track.names), 400)
     assert "random track" in r.title
-    assert set(r.rms()) == {"car1.z_acc"}
+    assert set(r.rms()) == {"car1_z_acc"}  # signal names (issue 25)

@@ -51,7 +51,7 @@ def cmd_dropouts(args) -> None:
 
     consist = consist_from_args(args)
     table = dropout_frequencies(consist, args.speed_kmh * KMH, n_max=args.n_max,
-                                f_max=args.fmax)
+                                f_max_hz=args.fmax)
     # Keyed by car number (the contract); each entry also has the car's name, the one every
     # other output uses ("conv1" for a mixed consist's conventional vehicles, "car3").
     names = {i: c.name for i, c in enumerate(consist.cars, 1)}
@@ -119,9 +119,9 @@ def cmd_ride(args) -> None:
         "speed_kmh": args.speed_kmh,
         "track": args.track,
         "band_hz": [lo, hi],
-        "bounce_rms_m_s2": {c: band_rms[f"{c}.z_acc"] for c in cars},
-        "pitch_rms_rad_s2": {c: band_rms[f"{c}.pitch_acc"] for c in cars},
-        "joint_rms_m_s2": {j: band_rms[f"{j}.z_acc"] for j in joints},
+        "bounce_rms_m_s2": {c: band_rms[f"{c}_z_acc"] for c in cars},
+        "pitch_rms_rad_s2": {c: band_rms[f"{c}_pitch_acc"] for c in cars},
+        "joint_rms_m_s2": {j: band_rms[f"{j}_z_acc"] for j in joints},
         "iso_wk_rms_m_s2": wk,
         "iso_weighting": "ISO 2631-1:1997 Wk, 0.5-80 Hz, car body cg bounce",
         "iso_wk_band_hz": list(WK_BAND_HZ),

@@ -18,7 +18,9 @@ from scipy.optimize import minimize_scalar
 from ..consist import Consist
 from ..models.base import SecondOrderModel
 from ..models.factory import ModelPoint
+from ..parallel import limited_blas
 from ..ride.plant import ride_plant, weighting_blocks
+from ..signals import SignalDict
 from .base import DampingOptimum, DesignError, output_variances, spectrum_of
 
 __all__ = ["RideH2", "ride_system", "ride_h2", "optimal_secondary_damping", "actuated_plant",
@@ -96,7 +98,8 @@ class RideH2:
     Attributes
     ----------
     rms : dict
-        ``{output: rms}`` (output units, m/s² for accelerations), over all frequencies.
+        ``{output signal name: rms}`` (:class:`articss.signals.SignalDict`; output units,
+        m/s² for accelerations), over all frequencies.
     speed : float
         m/s.
     track : str
@@ -124,6 +127,7 @@ class RideH2:
         return float(max(self.rms.values()))
 
 
+@limited_blas
 def ride_h2(consist, speed: float, track, outputs=None, weighting: str | None = None,
             order: int = 6, options=None) -> RideH2:
     """RMS accelerations as H2 norms of (track filter) x (Padé consist) x (ISO weighting).
@@ -167,7 +171,7 @@ def ride_h2(consist, speed: float, track, outputs=None, weighting: str | None = 
     sys = ride_system(vm, speed, spec, outputs, weighting, order)
     names = _outputs(vm, outputs)
     var = output_variances(sys, "ride")
-    rms = dict(zip(names, np.sqrt(var).tolist(), strict=True))
+    rms = SignalDict(zip(names, np.sqrt(var).tolist(), strict=True))
     return RideH2(rms, float(speed), spec.name, weighting, int(order))
 
 
@@ -178,6 +182,7 @@ def _mean_h2(sys, what: str) -> float:
     return float(np.sqrt(np.mean(output_variances(sys, what))))
 
 
+@limited_blas
 def optimal_secondary_damping(consist: Consist, speed: float, track, bounds=(5e3, 2e5),
                               outputs=None, weighting: str = "Wk", order: int = 6,
                               xatol: float = 200.0) -> DampingOptimum:
@@ -281,7 +286,7 @@ class SuspensionResult:
     mean_rms : float
         Root-mean-square over the cars of the weighted cg accelerations (m/s²).
     rms : dict
-        ``{output: weighted RMS}`` (m/s²).
+        ``{output signal name: weighted RMS}`` (m/s², :class:`articss.signals.SignalDict`).
     force_rms : float
         Root-mean-square over the actuators of the RMS force (N); 0 for passive.
     parameter : float or None
@@ -304,10 +309,11 @@ def _ride_measures(sys, names: Sequence[str], n_perf: int, label, parameter=None
     perf, frc = rms[:n_perf], rms[n_perf:]
     mean = float(np.sqrt(np.mean(perf**2)))
     force = float(np.sqrt(np.mean(frc**2))) if frc.size else 0.0
-    return SuspensionResult(label, mean, dict(zip(names[:n_perf], perf.tolist(), strict=True)),
-                            force, parameter, controller)
+    rms = SignalDict(zip(names[:n_perf], perf.tolist(), strict=True))
+    return SuspensionResult(label, mean, rms, force, parameter, controller)
 
 
+@limited_blas
 def passive_suspension(consist, speed: float, track, outputs=None, weighting: str = "Wk",
                        order: int = 6) -> SuspensionResult:
     """Weighted ride of the passive consist (the reference for the active designs).
@@ -354,6 +360,7 @@ def _closed_ride(plant, names, weighting, controller, label, parameter):
     return _ride_measures(cl, list(names) + force, n_perf, label, parameter, controller)
 
 
+@limited_blas
 def skyhook_suspension(consist, speed: float, track, c_sky: float = 1e5, outputs=None,
                        weighting: str = "Wk", order: int = 6) -> SuspensionResult:
     """Skyhook damping ``u_K = -c_sky * (absolute velocity of joint K)`` on every truck.
@@ -399,6 +406,7 @@ def skyhook_suspension(consist, speed: float, track, c_sky: float = 1e5, outputs
     return _closed_ride(plant, names, weighting, gain, "skyhook", c_sky)
 
 
+@limited_blas
 def h2_suspension(consist, speed: float, track, rho: float = 1e-4, noise: float = 1e-3,
                   outputs=None, weighting: str = "Wk", order: int = 6) -> SuspensionResult:
     """H2-optimal output feedback of the joint velocities to the joint-truck forces.

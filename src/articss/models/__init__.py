@@ -57,6 +57,7 @@ from .delays import (
 )
 from .descriptor import (
     Descriptor,
+    DescriptorResponse,
 )
 from .factory import (
     MODEL_KINDS,
@@ -72,6 +73,7 @@ from .frequency import (
     banded_response,
     batched_solve,
     direct_response,
+    feedback_frd,
     first_order_response,
     modal_decomposition,
     modal_inputs,
@@ -98,6 +100,10 @@ from .lateral import (
 )
 from .lateral_outputs import (
     make_outputs,
+)
+from .series_dampers import (
+    SeriesDamperLateral,
+    series_damper_model,
 )
 from .speed_families import (
     CENTRAL_STEP,
@@ -177,7 +183,11 @@ __all__ = [
     "second_order_response",
     "state_space_response",
     "first_order_response",
+    "feedback_frd",
     "Descriptor",
+    "SeriesDamperLateral",
+    "series_damper_model",
+    "DescriptorResponse",
     "LateralOptions",
     "LateralModel",
     "lateral_model",

@@ -283,7 +283,7 @@ class LateralModel(SecondOrderModel):
         outputs : str or sequence of str, optional
             ``delay=None``: as :meth:`articss.models.base.SecondOrderModel.state_space` (default
             ``"states"``). Otherwise output names of :attr:`output_names` (default every
-            displacement output).
+            displacement output), or ``"states"`` (every state, named as the states).
         *legacy
             Deprecated positional ``delay, order, prefilter, forces``.
         delay : {None, "none", "pade"}
@@ -313,8 +313,10 @@ class LateralModel(SecondOrderModel):
         control.StateSpace
             States, inputs and outputs named by :func:`articss.signals.signal_name`
             (``truck1_ws1_y``, ``truck1_ws1_y_dot``, ``truck1_yaw_actuator``,
-            ``car5_floor_y_acc``). With track inputs, states ``[prefilter], pade*, <q>,
-            <q>_dot`` where ``<q>_dot`` is ``q' - M^-1 D u``; a Padé export carries
+            ``car5_floor_y_acc``). With track inputs, states ``[prefilter], pade*, <q>``, then
+            ``<q>_dot`` (velocities) or ``<q>_dot_less_track`` (``q' - M^-1 D u``, where the
+            track reaches: :func:`articss.models.track_input.track_state_names`); a Padé
+            export is a :class:`articss.models.track_input.PadeStateSpace` carrying
             ``pade_band`` (:class:`articss.models.track_input.PadeBand`).
 
         Raises
@@ -350,7 +352,8 @@ class LateralModel(SecondOrderModel):
             return super().state_space(speed, "states" if outputs is None else outputs)
         if delay not in TRACK_DELAYS:
             raise ValueError(f"delay must be None, 'none' or 'pade', got {delay!r}")
-        return track_state_space(self, check_speed(speed), delay, order, outputs, prefilter,
+        v = check_speed(speed, "state_space(speed)")
+        return track_state_space(self, v, delay, order, outputs, prefilter,
                                  True if forces is None else bool(forces), band_hz=band_hz)
 
     def body_rows(self) -> dict:
@@ -376,6 +379,21 @@ class LateralModel(SecondOrderModel):
             with ``side`` ``"front"`` (the car ahead of the truck) or ``"rear"``.
         """
         return dict(self._suspension)
+
+    def primary_roll_rows(self) -> dict:
+        """Deflection and force rows of each wheelset's primary roll element (``c_pz``).
+
+        The deflection row holds track coordinates too (indices ``>= n_dof``: the track
+        inputs, in the order of :meth:`track_inputs`): the wheelset's roll follows the track.
+
+        Returns
+        -------
+        dict
+            ``{(truck number, wheelset 1 or 2): (row, force row, lever)}``; the element's
+            stiffness and damping are ``lever * k_pz`` and ``lever * c_pz`` (``lever = 2 b^2``,
+            m², two axle boxes at +-b).
+        """
+        return dict(self._primary_roll)
 
     # ------------------------------------------------------------------ assembly
     def _bodies(self, asm: Assembler):
@@ -417,6 +435,7 @@ class LateralModel(SecondOrderModel):
         self._parts = {"trucks": trucks, "wheelsets": wheelsets, "cars": cars,
                        "joints": joints}
         self._suspension: dict[int, dict] = {}
+        self._primary_roll: dict[tuple[int, int], tuple] = {}
 
         every = max(1, len(c.trucks) // 20)  # progress at most ~40 times over the two loops
         for i, t in enumerate(c.trucks):
@@ -431,7 +450,7 @@ class LateralModel(SecondOrderModel):
                 wb = wheelsets[(t.number, k)]
                 asm.mass(v["m_w"], wb.y)
                 asm.mass(v["i_wz"], wb.yaw)
-                self._primary(asm, v, tb, wb, x)
+                self._primary_roll[(t.number, k)] = self._primary(asm, v, tb, wb, x)
                 self._creep(asm, v, wb)
         for j in c.joints:
             asm.mass(j.mass, joints[j.number])
@@ -458,7 +477,7 @@ class LateralModel(SecondOrderModel):
         for cp in c.couplers:
             self._coupler(asm, cp, cars)
 
-    def _primary(self, asm, v, tb: _Body, wb: _Body, x: float) -> None:
+    def _primary(self, asm, v, tb: _Body, wb: _Body, x: float) -> tuple:
         # Two axle boxes per wheelset at +-b: lateral 2 k_py, yaw 2 k_px b^2, roll 2 k_pz b^2.
         lat = combine((1.0, tb.point(x, v["h4"])), (-1.0, wb.y))
         asm.spring(2 * v["k_py"], 2 * v["c_py"], lat)
@@ -467,6 +486,7 @@ class LateralModel(SecondOrderModel):
         roll = combine((1.0, wb.roll), (-1.0, tb.roll))
         jf = None if self.options.wheelset_roll == "consistent" else combine((-1.0, tb.roll))
         asm.spring(2 * v["k_pz"] * b2, 2 * v["c_pz"] * b2, roll, jf)
+        return roll, (roll if jf is None else jf), 2 * b2
 
     def _creep(self, asm, v, wb: _Body) -> None:
         """Kalker linear creep and gravitational stiffness of one wheelset (eq. 2-3..2-7).
@@ -584,6 +604,8 @@ def lateral_model(consist: Consist, options: LateralOptions | None = None, *,
     Returns
     -------
     LateralModel
+        Pure dampers; a consist with ``k_series_yaw`` or ``k_series_pz > 0`` warns (its
+        series stiffness is :func:`articss.models.series_dampers.series_damper_model`'s).
 
     Examples
     --------
@@ -598,6 +620,16 @@ def lateral_model(consist: Consist, options: LateralOptions | None = None, *,
         options = LateralOptions(**kw)
     if not isinstance(consist, Consist):
         raise TypeError(f"lateral_model needs a Consist, got {type(consist).__name__}")
+    if any(t.values.get(k, 0.0) > 0 for t in consist.trucks
+           for k in ("k_series_yaw", "k_series_pz")):
+        import warnings
+
+        from ..checks import user_stacklevel
+
+        # not silent: the series stiffness adds one state per damper, a first-order model
+        warnings.warn("k_series_yaw/k_series_pz > 0: this lateral model has pure dampers; "
+                      "articss.models.series_dampers.series_damper_model(consist) puts the "
+                      "series stiffness in", UserWarning, stacklevel=user_stacklevel())
     return LateralModel(consist, options, progress=progress)
 
 

@@ -32,9 +32,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from ..checks import check_speed, warn_if_kmh
+from ..checks import check_speed
 from ..signals import resolve_label, signal_name
 from .base import FirstOrderForm, FirstOrderModel, state_matrix_of
+from .track_input import LESS_TRACK
 
 __all__ = ["FamilyError", "SampledFirstOrder", "SpeedFamily", "speed_family", "as_speed_model",
            "CENTRAL_STEP"]
@@ -106,6 +107,8 @@ class SampledFirstOrder(FirstOrderForm):
         Mode-shape coordinate labels.
     step : float
         Relative step ``h / V`` of the central differences.
+    labels_at : callable, optional
+        ``V -> labels`` when the labels are the system's state names at each speed.
 
     Attributes
     ----------
@@ -115,11 +118,30 @@ class SampledFirstOrder(FirstOrderForm):
     """
 
     def __init__(self, matrix: Callable[[float], np.ndarray], order: Sequence[int],
-                 labels: Sequence[str], step: float = CENTRAL_STEP):
+                 labels: Sequence[str], step: float = CENTRAL_STEP,
+                 labels_at: Callable[[float], Sequence[str]] | None = None):
         self._matrix = matrix
         self._order = np.asarray(order, dtype=int)
         self.labels = tuple(labels)
         self.step = float(step)
+        self._labels_at = labels_at
+
+    def labels_at(self, speed: float | None) -> tuple[str, ...]:
+        """Mode-shape labels of the callable's system at ``speed`` (its state names there
+        when the labels are state names; else :attr:`labels`).
+
+        Parameters
+        ----------
+        speed : float or None
+            m/s.
+
+        Returns
+        -------
+        tuple of str
+        """
+        if self._labels_at is None or speed is None:
+            return self.labels
+        return tuple(self._labels_at(float(speed)))
 
     @property
     def derivative(self) -> str:
@@ -195,7 +217,7 @@ class SpeedFamily(FirstOrderModel):
         have python-control's generic names (``x[0]``... after ``control.feedback``), labels
         for its first ``len(labels)`` states. ``model.dof_labels`` of the plant inside the
         loop works in all three cases. Default: the states named ``s`` that have an
-        ``s_dot`` partner (articss exports), else every state.
+        ``s_dot`` (or ``s_dot_less_track``) partner (articss exports), else every state.
     reference_speed : float
         Speed (m/s) at which ``fn`` is first evaluated, to learn its size and signal names.
     step : float
@@ -230,8 +252,7 @@ class SpeedFamily(FirstOrderModel):
         self.fn = fn
         default = getattr(fn, "__name__", "")
         self.name = name or (default if default and default != "<lambda>" else "speed family")
-        v0 = check_speed(reference_speed)
-        warn_if_kmh(v0, "speed_family(reference_speed)")
+        v0 = check_speed(reference_speed, "speed_family(reference_speed)")
         out = self._call(v0)
         A, states = _first_order_matrix(out, v0)
         if A.shape[0] != A.shape[1] or A.shape[0] == 0:
@@ -251,7 +272,18 @@ class SpeedFamily(FirstOrderModel):
         order, coords = self._coordinates(labels)
         self.dof_labels = tuple(coords)
         self._cache: dict[float, np.ndarray] = {v0: A}
-        self._fo = SampledFirstOrder(self._matrix, order, coords, step)
+        self._states_by_speed: dict[float, tuple] = {v0: self._states}
+        # python-control's generic names (x[i], after control.feedback): nothing to name the
+        # mode shapes by; the search results say so
+        self.generic_labels = labels is None and all(_GENERIC.match(s) for s in self._states)
+        by_states = None
+        if labels is None and system:
+            head = list(order[:len(coords)])
+
+            def by_states(v):  # the state names of the system at v (speed-stamped prefixes)
+                return [self._states_at(v)[i] for i in head]
+
+        self._fo = SampledFirstOrder(self._matrix, order, coords, step, labels_at=by_states)
         self.derivative = self._fo.derivative
 
     @property
@@ -268,7 +300,9 @@ class SpeedFamily(FirstOrderModel):
         states = list(self.state_labels)
         index = {s: i for i, s in enumerate(states)}
         if labels is None:
-            pos = [i for i, s in enumerate(states) if f"{s}_dot" in index]
+            # the velocity partner; in a track export q' - M^-1 D u where the track reaches
+            pos = [i for i, s in enumerate(states)
+                   if f"{s}_dot" in index or f"{s}{LESS_TRACK}" in index]
             if not pos:
                 pos = list(range(len(states)))
         else:
@@ -305,10 +339,15 @@ class SpeedFamily(FirstOrderModel):
             raise FamilyError(f"speed family: fn({speed:.4g} m/s) raised "
                               f"{type(exc).__name__}: {exc}") from exc
 
+    def _states_at(self, speed: float) -> tuple:
+        if speed not in self._states_by_speed:
+            self._matrix(speed)
+        return self._states_by_speed.get(speed, self._states)
+
     def _matrix(self, speed: float) -> np.ndarray:
         if speed in self._cache:
             return self._cache[speed]
-        A, _ = _first_order_matrix(self._call(speed), speed)
+        A, states = _first_order_matrix(self._call(speed), speed)
         if A.shape != (self.n_states, self.n_states):
             raise FamilyError(f"speed family: fn({speed:.4g} m/s) has {A.shape[0]} states, "
                               f"{self.n_states} at the reference speed; the size must not "
@@ -317,7 +356,10 @@ class SpeedFamily(FirstOrderModel):
             raise FamilyError(f"speed family: fn({speed:.4g} m/s) has non-finite entries")
         if len(self._cache) > 16:
             self._cache.clear()
+            self._states_by_speed.clear()
         self._cache[speed] = A
+        if states is not None:
+            self._states_by_speed[speed] = tuple(states)
         return A
 
     def first_order(self) -> SampledFirstOrder:
@@ -342,7 +384,7 @@ class SpeedFamily(FirstOrderModel):
         -------
         numpy.ndarray
         """
-        return self._matrix(check_speed(speed)).copy()
+        return self._matrix(check_speed(speed, "state_matrix(speed)")).copy()
 
     def state_space(self, speed: float, outputs=None):
         """The callable's system at ``speed`` (for bare matrices: every state an output).
@@ -365,7 +407,7 @@ class SpeedFamily(FirstOrderModel):
         """
         import control
 
-        v = check_speed(speed)
+        v = check_speed(speed, "state_space(speed)")
         out = self._call(v)
         A = self._matrix(v)  # the same checks as the analyses
         if isinstance(out, control.StateSpace):

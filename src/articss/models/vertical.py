@@ -34,7 +34,7 @@ from ..consist import Consist, end_offset
 from .assembly import Assembler, check_finite, combine
 from .base import SecondOrderModel, TrackInputs
 from .frequency import batched_solve
-from .track_input import track_state_space
+from .track_input import track_state_names, track_state_space
 
 __all__ = [
     "VerticalOptions",
@@ -330,6 +330,13 @@ class VerticalModel(SecondOrderModel):
         """
         return self.D, self.E
 
+    @property
+    def state_labels(self) -> tuple[str, ...]:
+        """State names of :meth:`state_space` (a track export): ``<q>``, then ``<q>_dot``, or
+        ``<q>_dot_less_track`` for the trucks (``q' - M^-1 D u``,
+        :func:`articss.models.track_input.track_state_names`)."""
+        return tuple(track_state_names(self.dof_labels, self.mass_inverse() @ self.D))
+
     def track_inputs(self) -> TrackInputs:
         """The per-wheelset track inputs (:class:`articss.models.base.TrackInputs`).
 
@@ -353,7 +360,7 @@ class VerticalModel(SecondOrderModel):
         numpy.ndarray
             Delays (s), ``wheelset_positions / speed``; the leading wheelset has 0.
         """
-        return self.wheelset_positions / check_speed(speed)
+        return self.wheelset_positions / check_speed(speed, "delays(speed)")
 
     # ------------------------------------------------------------------ state space
     def force_inputs(self) -> tuple[tuple[str, ...], np.ndarray]:
@@ -396,7 +403,8 @@ class VerticalModel(SecondOrderModel):
         speed : float, optional
             Forward speed (m/s), > 0; needed when ``delay="pade"``.
         outputs : str or sequence of str, optional
-            Output names (see :attr:`output_names`); default all displacement outputs.
+            Output names (see :attr:`output_names`); default all displacement outputs;
+            ``"states"``: every state, named as the states.
         *legacy
             Deprecated positional ``delay, order, outputs, prefilter, forces`` (the former
             order, after ``speed``).
@@ -425,10 +433,12 @@ class VerticalModel(SecondOrderModel):
         Returns
         -------
         control.StateSpace
-            States ``[prefilter], pade*, <q>, <q>_dot`` where ``<q>_dot`` is
-            ``q' - M^-1 D u`` (equal to the velocity for every coordinate except the trucks);
-            named inputs and outputs; every name by :func:`articss.signals.signal_name`
-            (``truck6_pitch``, ``car6_z_acc``). A Padé export carries ``pade_band``
+            States ``[prefilter], pade*, <q>``, then ``<q>_dot`` (the velocity, every
+            coordinate but the trucks') or ``<q>_dot_less_track`` (``q' - M^-1 D u``, the
+            trucks: :func:`articss.models.track_input.track_state_names`); named inputs and
+            outputs; every name by :func:`articss.signals.signal_name` (``truck6_pitch``,
+            ``car6_z_acc``). A Padé export is a
+            :class:`articss.models.track_input.PadeStateSpace` carrying ``pade_band``
             (:class:`articss.models.track_input.PadeBand`).
 
         Raises
@@ -461,6 +471,8 @@ class VerticalModel(SecondOrderModel):
                           "not depend on speed. Pass delay='pade' for the single-input plant "
                           "with Padé delays at this speed, or delay='none' to ask for the "
                           "delay-free one", UserWarning, stacklevel=2)
+        if speed is not None:
+            check_speed(speed, "state_space(speed)")
         return track_state_space(self, speed, "pade" if delay == "pade" else "none", order,
                                  outputs, prefilter, forces, band_hz=band_hz)
 
@@ -541,6 +553,15 @@ def vertical_model(consist: Consist, options: VerticalOptions | None = None, *,
         options = VerticalOptions(**kw)
     if not isinstance(consist, Consist):
         raise TypeError(f"vertical_model needs a Consist, got {type(consist).__name__}")
+    if any(t.values.get("k_series_pz", 0.0) > 0 for t in consist.trucks):
+        import warnings
+
+        from ..checks import user_stacklevel
+
+        # not silent: only the lateral model has the series element (models.series_dampers)
+        warnings.warn("k_series_pz > 0: the vertical model has pure primary dampers (the "
+                      "series stiffness is articss.models.series_dampers', lateral only)",
+                      UserWarning, stacklevel=user_stacklevel())
     return VerticalModel(consist, options, extra_points)
 
 

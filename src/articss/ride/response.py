@@ -30,7 +30,8 @@ import control
 import numpy as np
 
 from ..checks import check_frequency_grid, check_speed
-from ..signals import signal_name
+from ..parallel import limited_blas
+from ..signals import SignalDict, signal_name
 from .norms import output_variances
 from .plant import model_track, ride_plant, track_drives, track_signal
 from .weighting import rms_from_psd, third_octave_rms
@@ -109,13 +110,13 @@ class ResponsePSD:
 
         Returns
         -------
-        dict
-            ``{output: weighted rms}`` (m/s² for acceleration outputs).
+        articss.signals.SignalDict
+            ``{output signal name: weighted rms}`` (m/s² for acceleration outputs).
         """
         from .weighting import weighted_rms
 
         vals = weighted_rms(self.frequencies_hz, self.psd, weighting, band)
-        return dict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
+        return SignalDict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
 
     def sperling(self, axis: str, band=(0.5, 30.0)) -> dict[str, float]:
         """Sperling ride index of each (acceleration) output (:func:`articss.ride.sperling`).
@@ -129,13 +130,13 @@ class ResponsePSD:
 
         Returns
         -------
-        dict
-            ``{output: W_z}``.
+        articss.signals.SignalDict
+            ``{output signal name: W_z}``.
         """
         from .weighting import sperling
 
         vals = sperling(self.frequencies_hz, self.psd, axis, band)
-        return dict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
+        return SignalDict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
 
     def rms(self, band=(0.0, 50.0)) -> dict[str, float]:
         """RMS of each output over a band.
@@ -147,11 +148,12 @@ class ResponsePSD:
 
         Returns
         -------
-        dict
-            ``{output: rms}`` in output units.
+        articss.signals.SignalDict
+            ``{output signal name: rms}`` in output units (``"car6_z_acc"``; the dotted
+            label reads for one release with a ``FutureWarning``).
         """
         vals = rms_from_psd(self.frequencies_hz, self.psd, band)
-        return dict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
+        return SignalDict(zip(self.outputs, np.atleast_1d(vals).tolist(), strict=True))
 
     def third_octave(self, fmin: float = 0.5, fmax: float = 50.0):
         """One-third octave RMS of each output.
@@ -177,6 +179,7 @@ def _lowest_orders(model, outputs, speed) -> tuple[list[str], np.ndarray]:
     return terms.names, orders
 
 
+@limited_blas
 def response_psd(model, speed: float, spectrum, frequencies_hz,
                  outputs=None, signal: str | None = None) -> ResponsePSD:
     """Output PSDs ``|H(f)|² S_track(f)`` with exact delays.
@@ -206,7 +209,7 @@ def response_psd(model, speed: float, spectrum, frequencies_hz,
     -------
     ResponsePSD
     """
-    v = check_speed(speed)
+    v = check_speed(speed, "response_psd(speed)")
     f = check_frequency_grid(frequencies_hz, "frequencies_hz")
     drives = track_drives(model, spectrum, signal)
     sigs = [d[0] for d in drives]  # distinct: the keys of a mapping
@@ -259,8 +262,9 @@ def rms(model, speed: float, spectrum, outputs=None, band=(0.0, 50.0),
 
     Returns
     -------
-    dict
-        ``{output: rms}``.
+    articss.signals.SignalDict
+        ``{output signal name: rms}`` (``"car6_z_acc"``; the dotted label reads for one
+        release with a ``FutureWarning``).
     """
     lo, hi = float(band[0]), float(band[1])
     if not (0 <= lo < hi) or not np.isfinite(hi):
@@ -296,9 +300,9 @@ def consist_rms(model, speed: float, spectrum, band=(0.0, 50.0),
     outs = ([f"{c}.z_acc" for c in cars] + [f"{c}.pitch_acc" for c in cars]
             + [f"{j}.z_acc" for j in joints])
     r = rms(model, speed, spectrum, outs, band, n_points)
-    return {"bounce": {c: r[f"{c}.z_acc"] for c in cars},
-            "pitch": {c: r[f"{c}.pitch_acc"] for c in cars},
-            "joint": {j: r[f"{j}.z_acc"] for j in joints}}
+    return {"bounce": {c: r[f"{c}_z_acc"] for c in cars},
+            "pitch": {c: r[f"{c}_pitch_acc"] for c in cars},
+            "joint": {j: r[f"{j}_z_acc"] for j in joints}}
 
 
 def third_octave_response(model, speed: float, spectrum, outputs,
@@ -333,6 +337,7 @@ def third_octave_response(model, speed: float, spectrum, outputs,
     return response_psd(model, speed, spectrum, f, outputs, signal).third_octave(fmin, fmax)
 
 
+@limited_blas
 def h2_rms(model, speed: float, spectrum, outputs, order: int = 6,
            weighting: str | None = None, method: str = "gramian",
            signal: str | None = None) -> dict[str, float]:
@@ -371,8 +376,9 @@ def h2_rms(model, speed: float, spectrum, outputs, order: int = 6,
 
     Returns
     -------
-    dict
-        ``{output: rms}``.
+    articss.signals.SignalDict
+        ``{output signal name: rms}`` (the dotted label reads for one release with a
+        ``FutureWarning``).
 
     Raises
     ------
@@ -384,7 +390,7 @@ def h2_rms(model, speed: float, spectrum, outputs, order: int = 6,
 
     if method not in ("gramian", "control"):
         raise ValueError(f"method must be 'gramian' or 'control', got {method!r}")
-    v = check_speed(speed)
+    v = check_speed(speed, "h2_rms(speed)")
     names = model.outputs.terms(outputs, v).names
     sys = ride_plant(model, v, spectrum, names, signal=signal, weighting=weighting,
                      order=order, name="h2_rms")
@@ -404,7 +410,7 @@ def h2_rms(model, speed: float, spectrum, outputs, order: int = 6,
     for name, val in out.items():
         if not np.isfinite(val):
             raise ValueError(f"{name}: H2 norm is not finite (pole on the imaginary axis?)")
-    return out
+    return SignalDict(out)
 
 
 # ---------------------------------------------------------------------- time domain
@@ -480,11 +486,12 @@ class TimeResponse(control.TimeResponseData):
 
         Returns
         -------
-        dict
-            ``{output name (articss spelling): RMS}`` in output units.
+        articss.signals.SignalDict
+            ``{output signal name: RMS}`` in output units (the names of ``output_labels``;
+            the dotted articss spelling reads for one release with a ``FutureWarning``).
         """
         sel = self.t >= t_start
-        return dict(zip(self.output_names,
+        return SignalDict(zip(self.output_names,
                         np.sqrt(np.mean(self.y[:, sel] ** 2, axis=1)).tolist(), strict=True))
 
     def window(self, start: int, stop: int, t0: float = 0.0) -> TimeResponse:
@@ -564,6 +571,7 @@ def _time_grid(t) -> np.ndarray:
     return t
 
 
+@limited_blas
 def discrete_response(model, speed: float, irregularity, t,
                       outputs=None, signal: str | None = None) -> TimeResponse:
     """Response to a discrete irregularity (eq. 3-25..3-27) with exact delays.
@@ -597,7 +605,7 @@ def discrete_response(model, speed: float, irregularity, t,
     --------
     control.forced_response, control.time_response_plot
     """
-    v = check_speed(speed)
+    v = check_speed(speed, "discrete_response(speed)")
     t = _time_grid(t)
     x = v * t[None, :] - model_track(model).positions[:, None]
     u = np.asarray(irregularity.profile(x), dtype=float).reshape(x.shape)
@@ -605,6 +613,7 @@ def discrete_response(model, speed: float, irregularity, t,
     return _simulate(model, t, _wheelset_inputs(model, signal, u), outputs, v, str(kind))
 
 
+@limited_blas
 def random_response(model, speed: float, spectrum, duration: float,
                     seed=None, *, dt: float = 0.005, warmup: float = 10.0, outputs=None,
                     amplitudes: str = "rayleigh", wavelength_min: float | None = None,
@@ -659,7 +668,7 @@ def random_response(model, speed: float, spectrum, duration: float,
     """
     from .track import random_profile
 
-    v = check_speed(speed)
+    v = check_speed(speed, "random_response(speed)")
     for name, val, lo in (("duration", duration, 0.0), ("dt", dt, 0.0)):
         if not np.isfinite(val) or val <= lo:
             raise ValueError(f"{name} must be finite and > 0, got {val!r}")
