@@ -28,6 +28,7 @@ from .parameters import ParameterError, Parameters, load_parameters
 from .ride.dropouts import dropout_frequencies
 from .signals import signal_name
 from .stability.long_train import LongTrainLimit, long_train_limit
+from .stability.margin import UnstablePlantError, require_stable
 from .stability.modal import ModalResult, Mode, modes
 from .stability.search import CriticalSpeedResult, critical_speed
 
@@ -61,6 +62,8 @@ __all__ = [
     "mixed",
     "modes",
     "signal_name",
+    "require_stable",
+    "UnstablePlantError",
     "SpeedFamily",
     "speed_family",
     "VerticalModel",

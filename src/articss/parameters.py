@@ -120,7 +120,8 @@ _SPEC: dict[str, tuple[str, str, str]] = {
     "a_tr": ("m", "truck cg to rear secondary vertical spring", "nonneg"),
     "c_f": ("m", "printed c_f of Table 2-2 (vertical geometry)", "nonneg"),
     "c_r": ("m", "printed c_r of Table 2-2 (vertical geometry)", "nonneg"),
-    "h_floor": ("m", "car-body floor height above the car-body cg (negative: below)", "any"),
+    "h_floor": ("m", "car-body floor height above the model's car-body cg, the joint level "
+                "r0 + h4 + h3 (negative: below)", "any"),
     "s_end": ("m", "end car cg to its conventional end truck (Model II)", "pos"),
     "w_app_end": ("N", "applied load per wheel on Model II end trucks", "nonneg"),
     "m_j_end": ("kg", "mass at the outer end point of a Model II end car", "nonneg"),

@@ -312,3 +312,37 @@ def test_lateral_solvers_agree(lat):
     scale = np.abs(frds[1]).max(axis=2, keepdims=True)
     assert np.max(np.abs(frds[0] - frds[1]) / scale) < 1e-8
     assert np.max(np.abs(frds[2] - frds[1]) / scale) < 1e-8
+
+
+# ---------------------------------------------------------------------- heights (issue 25)
+def test_floor_lever_is_the_documented_height_and_its_table_holds():
+    """The floor moves y + (-h_floor) roll, h_floor from the model's cg (the joint level
+    r0 + h4 + h3); docs/modelling.md's table of the alternative heights is reproduced."""
+    import re
+    import warnings
+    from pathlib import Path
+
+    from articss.models.factory import ModelPoint
+    from articss.ride.comfort import lateral_spectra
+
+    p = articss.load_parameters()
+    assert p["r0"] + p["h4"] + p["h3"] + p["h_floor"] == pytest.approx(1.15)  # above rail
+    assert "joint level" in articss.parameters.SPEC["h_floor"][1]
+    c10 = articss.articulated(10)
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "modelling.md").read_text()
+    spec = lateral_spectra("erri-low")
+    f = np.linspace(0.0, 100.0, 10001)
+    for hf, label in ((-0.03, r"\*\*−0\.03 \(shipped\)\*\*"), (-0.45, "−0.45")):
+        m = ModelPoint.of(c10).replace({"h_floor": hf}).model()
+        row = m.outputs.row("car3.floor_y")
+        ref = m.outputs.row("car3.y") - hf * m.outputs.row("car3.roll")
+        assert np.allclose(row, ref)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", articss.stability.LowDampingWarning)
+            r = response_psd(m, 300 / 3.6, spec, f, [f"car{k}.floor_y_acc" for k in range(1, 11)])
+        wd = r.weighted_rms("Wd", (0.5, 80.0))
+        line = re.search(rf"^\| 300 km/h \| {label} \|(.*)$", doc, re.M)
+        assert line, label
+        documented = [float(x.strip(" *")) for x in line.group(1).split("|") if x.strip()]
+        assert documented == pytest.approx([wd[f"car{k}.floor_y_acc"] for k in range(1, 11)],
+                                           abs=6e-4)

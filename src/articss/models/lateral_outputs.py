@@ -11,7 +11,8 @@ name                            unit  meaning
                                       coordinates ``convK.y``, ``convK.yaw``)
 ``carK.floor_y``                m     floor lateral displacement above the cg: the body's
                                       lateral motion plus the roll contribution at
-                                      ``h_floor`` (floor height above the cg, negative below)
+                                      ``h_floor`` (floor height above the model's cg, which
+                                      is the joint level ``r0 + h4 + h3``; negative below)
 ``carK.floor_front_y``,         m     floor lateral displacement above the front / rear
 ``carK.floor_rear_y``                 truck centre (``s_f`` ahead, ``s_r`` behind the cg)
 ``truckK.wsJ.y_rel``            m     wheelset lateral displacement relative to the track
@@ -33,6 +34,14 @@ name                            unit  meaning
 ``truckK.yaw_front_damper``,    N m   moment of that yaw damper on the truck, ``c`` times
 ``truckK.yaw_rear_damper``            the stroke-angle rate (the actuator torque excluded)
 ==============================  ====  ===================================================
+
+Heights. The model's car body has its lateral coordinate, its roll axis and its cg at the
+level where the joints and lateral connections act on it (the report's equations give it no
+roll lever there): the joint level, ``r0 + h4 + h3`` = 1.18 m above rail in the baseline.
+``h_floor`` is measured from that level (baseline -0.03 m: the floor 1.15 m above rail), a
+geometric lever whatever a real car's cg height (1.4-1.8 m; ``docs/modelling.md``,
+"Heights", shows that a floor 0.45-0.63 m below the body reference changes the floor RMS by
+less than 1.3 %).
 
 Displacement outputs have ``_vel`` and ``_acc`` derivatives; the force outputs do not.
 Accelerations of outputs that see the track velocity directly (wheelset accelerations, the

@@ -17,6 +17,7 @@
 """
 
 from ..compat import moved_names
+from ..models.frequency import UnstablePlantWarning
 from .engines import (
     RE_TOL,
     WATCH,
@@ -129,6 +130,7 @@ __all__ = [
     "StabilityMargin",
     "stability_margin",
     "require_stable",
+    "UnstablePlantWarning",
     "mode_from_eigenpair",
     "modal_result",
     "modes",
