@@ -12,12 +12,20 @@ hunts later, while its frequencies and critical-mode locations pull the other wa
 traces that trade-off (a Pareto front: the weight of the frequency and location targets against
 the speed targets) and ships the point that meets the acceptance of issue 12 (every reported
 lateral critical speed within 3 %, the baseline critical frequency within 5 %) with the best
-frequencies.
+frequencies; when no point meets it, the point whose largest Table 2-3 error is smallest in the
+acceptance's units (speeds over 3 %, frequencies over 5 %).
 
     python examples/calibrate_report.py --out calibration-out    # ~20 min on 2 shared cores
     python examples/calibrate_report.py --out DIR --write-set            # also update the shipped
                                       # src/articss/data/report-calibrated.toml and docs/data
     python examples/calibrate_report.py --quick --out DIR                # CI: seconds
+    python examples/calibrate_report.py --out DIR --starts 0 --alphas 0,0.3,1 --jobs 1 \
+        --warm docs/data/calibration-report.json --write-set   # refit after a range change
+
+``--warm`` starts each weight's fit from the previous data file's fit at that weight as well
+(clipped into today's ranges), so a change of :data:`PLAUSIBLE_RANGES` is refitted from where
+the last fit was instead of from scratch; with ``--starts 0`` the base point is the other
+start at ``w = 1``.
 """
 
 from __future__ import annotations
@@ -58,6 +66,11 @@ def reweighted(targets, alpha):
     return out
 
 
+def score(s):
+    """Largest Table 2-3 error in units of the acceptance: speeds 3 %, frequencies 5 %."""
+    return max(s["max_speed_err_pct"] / 3.0, (s["max_freq_err_pct"] or 0.0) / 5.0)
+
+
 def summary(res, targets):
     """Largest speed and frequency errors (%), locations matched, per-target rows."""
     rows = res.table()
@@ -80,6 +93,14 @@ def main(argv=None):
     ap.add_argument("--write-set", action="store_true",
                     help="write src/articss/data/report-calibrated.toml and docs/data/")
     ap.add_argument("--max-nfev", type=int, default=40, help="evaluations per start")
+    ap.add_argument("--warm", default=None, metavar="JSON",
+                    help="previous calibration-report.json: warm-start each weight from its fit")
+    ap.add_argument("--warm-only", action="store_true",
+                    help="with --warm: start each weight only from its previous fit (a re-run "
+                    "of a converged front, e.g. after a change of the selection rule)")
+    ap.add_argument("--alphas", default=None, metavar="W,W,...",
+                    help=f"weights of the front (default {','.join(map(str, ALPHAS))}; "
+                    "must include 0 and 1)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -101,12 +122,23 @@ def main(argv=None):
     targets = report_targets()
     free = plausible_free(LATERAL_KEYS + VERTICAL_KEYS)
     front, results = [], {}
+    alphas = ALPHAS if args.alphas is None else tuple(float(a) for a in args.alphas.split(","))
+    if 0.0 not in alphas or 1.0 not in alphas:
+        ap.error("--alphas must include 0 and 1 (the two ends of the front)")
+    previous = {}
+    if args.warm:
+        previous = {float(a): f["values"]
+                    for a, f in json.loads(Path(args.warm).read_text())["fits"].items()}
 
     def fit(alpha, starts, warm):
         ts = reweighted(targets, alpha)
+        if args.warm_only:
+            starts, warm = 0, []
+        warm = list(warm or []) + ([previous[alpha]] if alpha in previous else [])
         t1 = time.time()
         res = calibrate(ts, free, starts=starts, start=warm, seed=int(alpha * 100),
-                        include_base=starts > 0,
+                        include_base=starts > 0 or (args.warm is not None and alpha == 1.0
+                                                    and not args.warm_only),
                         n_jobs=args.jobs, max_nfev=args.max_nfev)
         s = summary(res, ts)
         s["elapsed_s"] = time.time() - t1
@@ -118,7 +150,7 @@ def main(argv=None):
     # speeds; speeds only), then warm starts from both ends for the points between
     fit(1.0, args.starts, None)
     fit(0.0, args.starts, [results[1.0].values])
-    for alpha in ALPHAS:
+    for alpha in alphas:
         if alpha not in results:
             fit(alpha, 0, [results[0.0].values, results[1.0].values])
     front.sort()
@@ -126,7 +158,11 @@ def main(argv=None):
     if ok:
         alpha = min(ok, key=lambda a_s: (a_s[1]["max_freq_err_pct"], -a_s[0]))[0]
     else:
-        alpha = min(front, key=lambda a_s: a_s[1]["max_speed_err_pct"])[0]
+        # nothing meets the acceptance: the point whose largest Table 2-3 error is smallest in
+        # the acceptance's own units (speeds 3 %, frequencies 5 %), not the best speeds at any
+        # frequency (2026-12-22 refit within the issue-25 ranges: the speed branch's 3.22 %
+        # came with frequencies 13.9 % low, the frequency branch's 3.28 % with 2.1 %)
+        alpha = min(front, key=lambda a_s: score(a_s[1]))[0]
     chosen = results[alpha]
     # minimax polish of the chosen trade-off, from its least-squares optimum
     ts = reweighted(targets, alpha)
@@ -137,9 +173,11 @@ def main(argv=None):
     # the polish is kept only if it meets as many targets: minimax does not see the targets
     # below the largest residual, which it may let drift (2026-12-15 refit: i_cy left its
     # bound and the top of the body-mode range went from -3.8 % to -8.7 %)
-    if s_mm["acceptance"] and int(mm.met.sum()) >= int(chosen.met.sum()) and (
-            not summary(chosen, ts)["acceptance"]
-            or s_mm["max_freq_err_pct"] <= summary(chosen, ts)["max_freq_err_pct"]):
+    s_ls = summary(chosen, ts)
+    if int(mm.met.sum()) >= int(chosen.met.sum()) and (
+            (s_mm["acceptance"] and (not s_ls["acceptance"]
+                                     or s_mm["max_freq_err_pct"] <= s_ls["max_freq_err_pct"]))
+            or (not s_ls["acceptance"] and score(s_mm) < score(s_ls))):
         chosen = mm
     print(chosen.text())
     label = (f"every reported lateral number and the vertical modal range "
@@ -148,9 +186,11 @@ def main(argv=None):
              f"examples/calibrate_report.py)")
     chosen.write(out / "report-calibrated.toml", label)
     data = {"front": [{"alpha": a, **s} for a, s in front], "chosen_alpha": alpha,
-            "chosen_method": chosen.method, "minimax": s_mm,
+            "chosen_method": chosen.method, "minimax": s_mm, "minimax_fit": mm.to_dict(),
             "fits": {str(a): r.to_dict() for a, r in results.items()},
-            "chosen": chosen.to_dict(), "elapsed_s": time.time() - t0}
+            "chosen": chosen.to_dict(), "elapsed_s": time.time() - t0,
+            "settings": {"starts": args.starts, "max_nfev": args.max_nfev, "warm": args.warm,
+                         "alphas": list(alphas), "jobs": args.jobs}}
     (out / "calibration-report.json").write_text(json.dumps(data, indent=1, default=float))
     _figure(front, out / "calibration_pareto.png", alpha)
     if args.write_set:

@@ -219,6 +219,7 @@ def results():
     from articss.ride.track import track_spectrum
     from articss.stability.locus import speed_locus
     from articss.stability.long_train import long_train_limit
+    from articss.stability.margin import stability_margin
     from articss.stability.newton import track_critical_speed
     from articss.stability.sensitivity import sensitivities
 
@@ -241,6 +242,7 @@ def results():
             lat, crit.speed_kmh - 3, crit.frequency_hz),
         "articss.stability.long_train.LongTrainLimit": long_train_limit(),
         "articss.stability.sensitivity.Sensitivity": sens.items[0],
+        "articss.stability.margin.StabilityMargin": stability_margin(lat, 300 / 3.6),
         "articss.ride.comfort.ComfortResult": mean_comfort(
             lat, vert, 250 / 3.6, {"vertical": track_spectrum("erri-low"),
                                    "lateral": lateral_spectra("erri-low")}, duration=10.0),
