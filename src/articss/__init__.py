@@ -38,6 +38,7 @@ _LAZY = {
     "dropout_frequencies": "ride.dropouts",
     "signal_name": "signals",
     "LongTrainLimit": "stability.long_train", "long_train_limit": "stability.long_train",
+    "UnstablePlantError": "stability.margin", "require_stable": "stability.margin",
     "ModalResult": "stability.modal", "Mode": "stability.modal", "modes": "stability.modal",
     "CriticalSpeedResult": "stability.search", "critical_speed": "stability.search",
 }
@@ -72,6 +73,8 @@ __all__ = [
     "mixed",
     "modes",
     "signal_name",
+    "require_stable",
+    "UnstablePlantError",
     "SpeedFamily",
     "speed_family",
     "VerticalModel",

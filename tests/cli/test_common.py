@@ -18,9 +18,12 @@ def run(capsys, *args):
 @pytest.mark.parametrize("args, label", [
     (["modes", "--cars", "2", "--max", "1"], "modes: eigenvalues"),
     (["modes", "--vertical", "--cars", "2", "--max", "1"], "modes: eigenvalues"),
-    (["comfort", "--cars", "1", "--duration", "5"], "comfort: 5 s of simulated track"),
+    # one car hunts from 295.7 km/h: 250 km/h (the default 300 is refused, no steady state)
+    (["comfort", "--cars", "1", "--duration", "5", "--speed-kmh", "250"],
+     "comfort: 5 s of simulated track"),
     (["ride", "--cars", "1"], "ride: response spectra"),
-    (["ride", "--lateral", "--cars", "1"], "ride: lateral response spectra"),
+    (["ride", "--lateral", "--cars", "1", "--speed-kmh", "250"],
+     "ride: lateral response spectra"),
     (["sweep", "conicity", "--values", "0.02,0.03", "--cars", "1"], "sweep conicity ["),
     (["stability", "--cars", "1"], "critical speed ["),
 ], ids=["modes", "modes-vertical", "comfort", "ride", "ride-lateral", "sweep", "stability"])

@@ -102,6 +102,8 @@ def main(argv=None) -> int:
         sys.stderr.write("articss: interrupted\n")
         return 130
     except ValueError as exc:
+        if _refused(exc):  # an analysis that cannot be done (no steady state): exit 1
+            return _fail(1, f"analysis refused: {exc}")
         # NumPy's LinAlgError is a ValueError: the matrices broke down, not the input. The
         # rest (ParameterError, ConsistError included) are the inputs' own checks (a key, a
         # speed or frequency out of range). Imported here: ``--help`` loads no NumPy.
@@ -118,6 +120,14 @@ def main(argv=None) -> int:
                         "inputs (ARTICSS_DEBUG=1 shows the traceback)")
     # A command may return a non-zero status (e.g. a report with failed sections).
     return int(status or 0)
+
+
+def _refused(exc: BaseException) -> bool:
+    """A forced response refused above the critical speed
+    (:class:`articss.stability.UnstablePlantError`; looked up only if its module was loaded,
+    so that the CLI's start-up imports nothing more)."""
+    mod = sys.modules.get("articss.stability.margin")
+    return mod is not None and isinstance(exc, mod.UnstablePlantError)
 
 
 def _fail(code: int, line: str) -> int:

@@ -10,11 +10,14 @@
   skin effect of long consists;
 * :mod:`~articss.stability.modal`: :func:`modes` of any model (:class:`Mode`,
   :class:`ModalResult`);
+* :mod:`~articss.stability.margin`: :func:`require_stable`, the stability check of every
+  forced response (:class:`UnstablePlantError`, :class:`StabilityMargin`);
 * :mod:`~articss.stability.locus`: eigenvalues over speed, branch by branch;
 * :mod:`~articss.stability.sensitivity`: derivatives of the critical speed.
 """
 
 from ..compat import moved_names
+from ..models.frequency import UnstablePlantWarning
 from .engines import (
     RE_TOL,
     WATCH,
@@ -37,6 +40,14 @@ from .long_train import (
     cell_indices,
     long_train_limit,
     unit_cell,
+)
+from .margin import (
+    LOW_DAMPING,
+    LowDampingWarning,
+    StabilityMargin,
+    UnstablePlantError,
+    require_stable,
+    stability_margin,
 )
 from .modal import (
     ModalResult,
@@ -113,6 +124,13 @@ __all__ = [
     "SKIN_WARN_LENGTH",
     "Mode",
     "ModalResult",
+    "LOW_DAMPING",
+    "UnstablePlantError",
+    "LowDampingWarning",
+    "StabilityMargin",
+    "stability_margin",
+    "require_stable",
+    "UnstablePlantWarning",
     "mode_from_eigenpair",
     "modal_result",
     "modes",
