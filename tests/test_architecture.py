@@ -202,9 +202,9 @@ MODS = modules(SRC)
 LAYERS = declared_layers()
 
 
-# Being removed (issue 21): the trade-off helpers move to studies/. Exact, so the list must
-# shrink as they go.
-_KNOWN_UPWARD = ["articss.curving.studies -> articss.design.lateral_ride"]
+# Upward imports still allowed (none since the trade-off helpers moved to studies/). Exact,
+# so a new one fails.
+_KNOWN_UPWARD: list[str] = []
 
 
 def test_layer_order():

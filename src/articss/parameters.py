@@ -26,6 +26,8 @@ from importlib import resources
 from pathlib import Path
 from types import MappingProxyType
 
+from .results import jsonable
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
@@ -466,19 +468,18 @@ class Parameters:
                        nonlinear)
 
     def to_dict(self) -> dict:
-        """Plain nested dictionary (TOML-shaped) of the whole set.
+        """Plain nested dictionary (TOML-shaped, JSON-ready) of the whole set.
 
         Returns
         -------
         dict
+            The base values, then one table per section and per element.
         """
-        out: dict = dict(self.values)
-        out.update({k: dict(v) for k, v in self.sections.items()})
-        out.update({k: dict(v) for k, v in self.elements.items()})
+        out = {**self.values, **self.sections, **self.elements}
         if self.nonlinear:
             out["nonlinear"] = {k: {kk: ([list(p) for p in vv] if isinstance(vv, tuple) else vv)
                                     for kk, vv in v.items()} for k, v in self.nonlinear.items()}
-        return out
+        return jsonable(out)
 
     def __repr__(self) -> str:
         return f"Parameters(source={self.source!r}, {len(self.values)} values)"

@@ -13,8 +13,9 @@ import math
 import sys
 
 __all__ = ["UsageError", "Parser", "HelpFormatter", "progress_printer", "parse_sets",
-           "check_scale", "params_from_args", "consist_from_args", "mixed_blocks", "speed_arg",
-           "int_arg", "float_arg", "jobs_arg", "add_speed_range", "check_speed_range",
+           "check_scale", "params_from_args", "point_from_args", "consist_from_args",
+           "mixed_blocks", "speed_arg", "int_arg", "float_arg", "jobs_arg", "add_speed_range",
+           "check_speed_range",
            "add_common_options", "add_gyroscopic_option", "lateral_options_from_args", "emit",
            "MAX_CARS", "DENSE_MAX_CARS"]
 
@@ -184,8 +185,11 @@ def params_from_args(args):
     return params
 
 
-def consist_from_args(args, params=None):
-    """The consist named by ``--cars``, ``--model`` and ``--mixed``.
+def point_from_args(args, params=None):
+    """The parameter point named by the common options (the one factory's input).
+
+    ``--params`` and ``--set`` (per-element keys included), ``--cars``, ``--model`` and
+    ``--mixed``, and ``--gyroscopic`` where the command has it.
 
     Parameters
     ----------
@@ -196,15 +200,32 @@ def consist_from_args(args, params=None):
 
     Returns
     -------
-    articss.Consist
+    articss.models.factory.ModelPoint
+        ``.model()`` the lateral model, ``.model("vertical")`` the vertical one,
+        ``.consist()`` the consist.
     """
-    from ..consist import articulated, mixed
+    from ..models.factory import ModelPoint
 
     params = params if params is not None else params_from_args(args)
-    blocks = mixed_blocks(args)
-    if blocks is not None:
-        return mixed(blocks, params)
-    return articulated(args.cars, args.model, params)
+    return ModelPoint(params, n_cars=args.cars, consist_model=args.model,
+                      blocks=mixed_blocks(args), options=lateral_options_from_args(args))
+
+
+def consist_from_args(args, params=None):
+    """The consist named by ``--cars``, ``--model`` and ``--mixed``.
+
+    Parameters
+    ----------
+    args, params
+        As :func:`point_from_args`.
+
+    Returns
+    -------
+    articss.Consist
+        :meth:`ModelPoint.consist <articss.models.factory.ModelPoint.consist>` of
+        :func:`point_from_args`.
+    """
+    return point_from_args(args, params).consist()
 
 
 def mixed_blocks(args):
@@ -479,12 +500,15 @@ def emit(args, obj, text: str) -> None:
     args : argparse.Namespace
         Parsed arguments with ``json``.
     obj : object
-        JSON-serialisable result.
+        JSON-ready result (:func:`articss.results.strict_json` writes non-finite numbers as
+        null, with a warning naming them).
     text : str
         Human-readable result.
     """
     if args.json:
-        clean, bad = _finite(obj)
+        from ..results import strict_json
+
+        clean, bad = strict_json(obj)
         if bad:
             sys.stderr.write("articss: warning: non-finite results written as null in the JSON"
                              f" ({', '.join(bad[:5])}); the analysis broke down numerically\n")
@@ -492,26 +516,6 @@ def emit(args, obj, text: str) -> None:
         sys.stdout.write("\n")
     else:
         sys.stdout.write(text.rstrip() + "\n")
-
-
-def _finite(obj, path="$"):
-    """``obj`` with NaN/inf floats replaced by None, and the paths replaced."""
-    if isinstance(obj, float):
-        return (obj, []) if math.isfinite(obj) else (None, [path])
-    if isinstance(obj, dict):
-        out, bad = {}, []
-        for k, v in obj.items():
-            out[k], b = _finite(v, f"{path}.{k}")
-            bad += b
-        return out, bad
-    if isinstance(obj, (list, tuple)):
-        out, bad = [], []
-        for i, v in enumerate(obj):
-            x, b = _finite(v, f"{path}[{i}]")
-            out.append(x)
-            bad += b
-        return out, bad
-    return obj, []
 
 
 def band_arg(text: str) -> tuple[float, float]:

@@ -38,22 +38,30 @@ Units: SI inside (m/s, N m, N s/m, N m s/rad); ``_kmh`` names are km/h.
 from __future__ import annotations
 
 import functools
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import control
 import numpy as np
 
 from ..checks import KMH
-from ..consist import Consist, rebuild
+from ..compat import moved_names
+from ..consist import Consist
 from ..models.base import SecondOrderModel
+from ..models.factory import ModelPoint
 from ..parallel import blas_limits, run
+from ..results import nonfinite_as_none, result_dict
+from ..ride.plant import ride_plant
 from ..stability.search import critical_speed
+from ..studies.tradeoff import Tradeoff, pareto_front
 from .base import output_variances, spectrum_of
 
 __all__ = ["RIDE_SPEED", "RIDE_TRACK", "lateral_plant", "ride_outputs", "lateral_ride_plant",
-           "lateral_ride_rms", "pareto_mask", "grid_indices", "LateralTradeoff",
-           "lateral_ride_tradeoff", "sy_end_ratio"]
+           "lateral_ride_rms", "LateralTradeoff", "lateral_ride_tradeoff", "sy_end_ratio"]
+
+__getattr__ = moved_names(__name__, {
+    "pareto_mask": "articss.studies.tradeoff:pareto_mask",
+    "grid_indices": "articss.studies.tradeoff:grid_indices",
+})
 
 #: Default ride speed of the lateral criteria (m/s): 300 km/h, below the baseline's
 #: critical speed (320 km/h for 10 cars) so the passive consist has a finite RMS.
@@ -76,10 +84,8 @@ def lateral_plant(consist_or_model):
     -------
     SecondOrderModel
     """
-    from ..models.lateral import lateral_model
-
     if isinstance(consist_or_model, Consist):
-        return lateral_model(consist_or_model)
+        return ModelPoint.of(consist_or_model).model()
     if isinstance(consist_or_model, SecondOrderModel) and \
             consist_or_model.track_inputs() is not None:
         return consist_or_model
@@ -114,36 +120,14 @@ def _alignment(track):
     return spectrum_of(track)
 
 
-def _reachable(sys: control.StateSpace, inputs: Sequence[str]) -> control.StateSpace:
-    """Drop the states no input of ``inputs`` reaches (structurally): exact, not a reduction.
-
-    The Padé cascade of the cross-level signal, left at rest, is such a block: its states
-    stay zero, and removing them cuts the Lyapunov solves by ~40 % (10 cars).
-    """
-    A, B = np.asarray(sys.A), np.asarray(sys.B)
-    cols = [list(sys.input_labels).index(u) for u in inputs]
-    seen = np.any(B[:, cols] != 0, axis=1)
-    adj = A != 0
-    while True:
-        new = seen | np.any(adj[:, seen], axis=1)
-        if np.array_equal(new, seen):
-            break
-        seen = new
-    keep = np.flatnonzero(seen)
-    return control.ss(A[np.ix_(keep, keep)], B[keep], np.asarray(sys.C)[:, keep],
-                      np.asarray(sys.D), inputs=list(sys.input_labels),
-                      outputs=list(sys.output_labels),
-                      states=[sys.state_labels[k] for k in keep], name=sys.name)
-
-
 def lateral_ride_plant(model, speed: float, track=RIDE_TRACK, outputs=None,
                        weighting: str | None = "Wd", order: int = 6, measurements=(),
                        forces: bool = False) -> control.StateSpace:
     """Named plant: white noise ``w`` -> alignment filter -> Padé consist -> [ISO weighting].
 
-    Built with ``control.interconnect`` (names survive): the shaping filter's output is
-    renamed ``track_alignment`` and drives the model's alignment input; the cross-level
-    input stays at rest (module docstring). States no input reaches are dropped (exact).
+    The one ride plant (:func:`articss.ride.plant.ride_plant`, names survive): the shaping
+    filter drives the model's ``track_alignment`` input; the cross-level input stays at
+    rest (module docstring). States no input reaches are dropped (exact).
 
     Parameters
     ----------
@@ -171,36 +155,10 @@ def lateral_ride_plant(model, speed: float, track=RIDE_TRACK, outputs=None,
         Inputs ``["w", (actuators)]``; outputs the (weighted) performance signals, then the
         measurements.
     """
-    from ..ride.weighting import iso_weighting
-
     m = lateral_plant(model)
-    v = float(speed)
-    spec = _alignment(track)
-    perf = ride_outputs(m, outputs)
-    meas = list(measurements)
-    f = spec.shaping_filter(v)
-    filt = control.ss(f.A, f.B, f.C[:1], f.D[:1], inputs=list(f.input_labels),
-                      outputs=["track_alignment"], states=list(f.state_labels),
-                      name="alignment_filter")
-    cons = m.state_space(v, delay="pade", order=order, outputs=perf + meas, prefilter=filt,
-                         forces=True)
-    sig = list(cons.output_labels)
-    psig, msig = sig[:len(perf)], sig[len(perf):]
-    acts = [u for u in cons.input_labels if u != "w"]
-    if weighting is None:
-        blocks, pout = [], psig
-    else:
-        blocks = [iso_weighting(weighting, inputs=s, outputs=s + "_w",
-                                sysname=f"{weighting}_{s}") for s in psig]
-        pout = [s + "_w" for s in psig]
-    ins = ["w"] + (acts if forces else [])
-    import warnings
-
-    with warnings.catch_warnings():  # unused actuator inputs when forces=False
-        warnings.filterwarnings("ignore", message="Unused input")
-        sys = control.interconnect([cons, *blocks], inplist=ins, outlist=pout + msig,
-                                   inputs=ins, outputs=pout + msig, name="lateral_ride")
-    return _reachable(sys, ins)
+    return ride_plant(m, speed, _alignment(track), ride_outputs(m, outputs),
+                      signal="track_alignment", weighting=weighting, order=order,
+                      measurements=measurements, forces=forces, name="lateral_ride")
 
 
 def lateral_ride_rms(model, speed: float = RIDE_SPEED, track=RIDE_TRACK, outputs=None,
@@ -245,60 +203,13 @@ def lateral_ride_rms(model, speed: float = RIDE_SPEED, track=RIDE_TRACK, outputs
 
 
 # ---------------------------------------------------------------------- Pareto trade-off
-def pareto_mask(objectives) -> np.ndarray:
-    """Non-dominated points of a set to be minimised in every column.
-
-    Parameters
-    ----------
-    objectives : array_like, shape (n, k)
-        One row per point (negate a column to maximise it); non-finite rows never qualify.
-
-    Returns
-    -------
-    numpy.ndarray of bool
-        True for points no other point dominates (no worse in every column, better in one).
-    """
-    f = np.asarray(objectives, dtype=float)
-    ok = np.all(np.isfinite(f), axis=1)
-    mask = ok.copy()
-    for i in np.flatnonzero(ok):
-        others = f[ok]
-        dom = np.all(others <= f[i], axis=1) & np.any(others < f[i], axis=1)
-        mask[i] = not dom.any()
-    return mask
-
-
-def grid_indices(which: str, pareto, shape) -> list[tuple[int, int]]:
-    """Grid points of a two-axis trade-off: its Pareto front or every point.
-
-    Parameters
-    ----------
-    which : {"pareto", "all"}
-        The non-dominated set or every grid point (row-major).
-    pareto : sequence of (int, int)
-        The front's grid indices.
-    shape : tuple of int
-        Points per axis.
-
-    Returns
-    -------
-    list of (int, int)
-
-    Raises
-    ------
-    ValueError
-        For another ``which``.
-    """
-    if which == "pareto":
-        return [tuple(p) for p in pareto]
-    if which == "all":
-        return [(i, j) for i in range(shape[0]) for j in range(shape[1])]
-    raise ValueError(f"which must be 'pareto' or 'all', got {which!r}")
-
-
 @dataclass(frozen=True)
-class LateralTradeoff:
+class LateralTradeoff(Tradeoff):
     """Critical speed and lateral ride over a grid of yaw and secondary lateral damping.
+
+    A :class:`~articss.studies.tradeoff.Tradeoff` (``parameters`` ``("c_yaw", "c_sy")``,
+    ``criteria`` ``("critical_kmh", "rms")``, goals ``("stability", "ride")``) with the
+    attributes of this study.
 
     Attributes
     ----------
@@ -332,54 +243,39 @@ class LateralTradeoff:
         Cars of the consist.
     """
 
-    c_yaw: np.ndarray = field(repr=False)
-    c_sy: np.ndarray = field(repr=False)
-    critical_kmh: np.ndarray = field(repr=False)
-    rms: np.ndarray = field(repr=False)
-    pareto: tuple
     sy_end_ratio: float
     speed: float
     track: str
     weighting: str
     include_end: bool
-    nominal: dict
     vmin_kmh: float
     vmax_kmh: float
     n_cars: int
 
     @property
+    def c_yaw(self) -> np.ndarray:
+        """Car-to-truck yaw damping values (N m s/rad), axis 0."""
+        return self.values[0]
+
+    @property
+    def c_sy(self) -> np.ndarray:
+        """Secondary lateral damping values (N s/m), axis 1."""
+        return self.values[1]
+
+    @property
+    def critical_kmh(self) -> np.ndarray:
+        """Critical speeds (km/h)."""
+        return self.data["critical_kmh"]
+
+    @property
+    def rms(self) -> np.ndarray:
+        """Worst-car weighted lateral floor RMS (m/s²); nan where unstable at the speed."""
+        return self.data["rms"]
+
+    @property
     def speed_kmh(self) -> float:
         """Ride speed (km/h)."""
         return self.speed / KMH
-
-    def points(self, which: str = "pareto") -> list[dict]:
-        """Points as dicts ``{c_yaw, c_sy, critical_kmh, rms}``.
-
-        Parameters
-        ----------
-        which : {"pareto", "all"}
-            The non-dominated set (by critical speed) or every grid point.
-
-        Returns
-        -------
-        list of dict
-        """
-        idx = grid_indices(which, self.pareto, (self.c_yaw.size, self.c_sy.size))
-        return [{"c_yaw": float(self.c_yaw[i]), "c_sy": float(self.c_sy[j]),
-                 "critical_kmh": float(self.critical_kmh[i, j]), "rms": float(self.rms[i, j])}
-                for i, j in idx]
-
-    def extremes(self) -> dict:
-        """The front's two ends: ``"stability"`` (highest critical speed) and ``"ride"``
-        (lowest RMS), each a point dict (:meth:`points`).
-
-        Returns
-        -------
-        dict
-        """
-        pts = self.points()
-        return {"stability": max(pts, key=lambda p: (p["critical_kmh"], -p["rms"])),
-                "ride": min(pts, key=lambda p: (p["rms"], -p["critical_kmh"]))}
 
     def to_dict(self) -> dict:
         """JSON-ready summary (grid, criteria, front, nominal point).
@@ -387,57 +283,13 @@ class LateralTradeoff:
         Returns
         -------
         dict
+            ``c_yaw``, ``c_sy``, ``critical_kmh``, ``rms`` (None where unstable at the ride
+            speed), ``pareto``, ``sy_end_ratio``, ``speed_kmh``, ``track``, ``weighting``,
+            ``nominal`` and ``n_cars``.
         """
-        return {"c_yaw": self.c_yaw.tolist(), "c_sy": self.c_sy.tolist(),
-                "critical_kmh": self.critical_kmh.tolist(),
-                "rms": np.where(np.isfinite(self.rms), self.rms, None).tolist(),
-                "pareto": [list(p) for p in self.pareto],
-                "sy_end_ratio": self.sy_end_ratio, "speed_kmh": self.speed_kmh,
-                "track": self.track, "weighting": self.weighting, "nominal": self.nominal,
-                "n_cars": self.n_cars}
-
-    def plot(self, ax=None, title: str | None = None):
-        """Both criteria of every grid point, the Pareto front and the nominal point.
-
-        Parameters
-        ----------
-        ax : matplotlib.axes.Axes, optional
-            Axes to draw on (default a new figure).
-        title : str, optional
-            Default names the consist, speed and track.
-
-        Returns
-        -------
-        control.ControlPlot
-        """
-        import matplotlib.pyplot as plt
-
-        from ..plotting.figures import control_plot
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(7.0, 4.6), constrained_layout=True)
-        ny, ns = self.c_yaw.size, self.c_sy.size
-        cmap = plt.get_cmap("viridis")
-        for j in range(ns):
-            col = cmap(j / max(ns - 1, 1))
-            ax.plot(self.rms[:, j], self.critical_kmh[:, j], "o-", color=col, ms=4, lw=0.8,
-                    alpha=0.8, label=f"c_sy = {self.c_sy[j]:.3g} N s/m")
-        pf = self.points()
-        ax.plot([p["rms"] for p in pf], [p["critical_kmh"] for p in pf], "r*-", ms=11, lw=1.5,
-                label=f"Pareto front ({len(pf)} of {ny * ns})")
-        nom = self.nominal
-        ax.plot([nom["rms"]], [nom["critical_kmh"]], "ks", ms=8, mfc="none", mew=2,
-                label="nominal")
-        ax.set_xlabel(f"worst-car {self.weighting} lateral floor RMS at "
-                      f"{self.speed_kmh:.0f} km/h (m/s²)")
-        ax.set_ylabel("critical speed (km/h)")
-        bad = int(np.sum(~np.isfinite(self.rms)))
-        ax.set_title(title or f"{self.n_cars} cars, {self.track}; c_yaw varies along each "
-                     f"line; {bad}/{ny * ns} points unstable at {self.speed_kmh:.0f} km/h",
-                     fontsize=9)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
-        return control_plot(ax)
+        return result_dict(self, ("c_yaw", "c_sy", "critical_kmh",
+                                  ("rms", nonfinite_as_none("rms")), "pareto", "sy_end_ratio",
+                                  "speed_kmh", "track", "weighting", "nominal", "n_cars"))
 
 
 def _damper_overrides(consist, c_yaw, c_sy, include_end) -> dict:
@@ -467,11 +319,9 @@ def sy_end_ratio(consist) -> float:
 
 def _tradeoff_point(consist, include_end, speed, track, weighting, order, vmin_kmh, vmax_kmh,
                     point):
-    from ..models.lateral import lateral_model
-
     c_yaw, c_sy = point
     over = _damper_overrides(consist, c_yaw, c_sy, include_end)
-    m = lateral_model(rebuild(consist, consist.params.replace(**over)))
+    m = ModelPoint.of(consist).replace(over).model()
     res = critical_speed(m, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh)
     vc = vmax_kmh if res.speed_kmh is None else float(res.speed_kmh)
     if vc <= speed / KMH:
@@ -487,7 +337,7 @@ def lateral_ride_tradeoff(consist: Consist, c_yaw_values, c_sy_values, speed: fl
                           progress=None) -> LateralTradeoff:
     """The yaw-damper trade-off: critical speed against lateral ride, and its Pareto front.
 
-    Every grid point rebuilds the consist (:func:`articss.consist.rebuild`) with
+    Every grid point rebuilds the consist (:class:`articss.models.factory.ModelPoint`) with
     ``c_jtm = c_jtf = c_yaw`` (``c_yaw_end`` too with ``include_end``, as
     :func:`~articss.design.yaw_damping_sweep`) and ``c_sy`` (``c_sy_end`` in its base ratio
     to ``c_sy``, :func:`sy_end_ratio`: 1/2 in the baseline), then finds its
@@ -537,11 +387,18 @@ def lateral_ride_tradeoff(consist: Consist, c_yaw_values, c_sy_values, speed: fl
     out = run(fn, grid + [nom_pt], n_jobs=n_jobs, progress=progress)
     vc = np.array([o[0] for o in out[:-1]]).reshape(cy.size, cs.size)
     rms = np.array([o[1] for o in out[:-1]]).reshape(cy.size, cs.size)
-    mask = pareto_mask(np.column_stack([-vc.ravel(), rms.ravel()])).reshape(vc.shape)
-    front = sorted(zip(*np.nonzero(mask), strict=True), key=lambda ij: vc[ij])
     nominal = {"c_yaw": nom_pt[0], "c_sy": nom_pt[1], "critical_kmh": out[-1][0],
                "rms": out[-1][1]}
-    return LateralTradeoff(cy, cs, vc, rms, tuple((int(i), int(j)) for i, j in front),
-                           sy_end_ratio(consist), float(speed), spec.name, weighting,
-                           bool(include_end), nominal, float(vmin_kmh), float(vmax_kmh),
-                           len(consist.cars))
+    v_kmh = float(speed) / KMH
+    labels = {"critical_kmh": ("critical speed (km/h)", 1.0),
+              "rms": (f"worst-car {weighting} lateral floor RMS at {v_kmh:.0f} km/h (m/s²)",
+                      1.0)}
+    ok = np.isfinite(rms)
+    title = (f"{len(consist.cars)} cars, {spec.name}; c_yaw varies along each line; "
+             f"{int(np.sum(~ok))}/{rms.size} points unstable at {v_kmh:.0f} km/h")
+    return LateralTradeoff(("c_yaw", "c_sy"), ("N m s/rad", "N s/m"), (cy, cs),
+                           ("critical_kmh", "rms"), ("stability", "ride"),
+                           {"critical_kmh": vc, "rms": rms}, ok, pareto_front(vc, rms),
+                           nominal, labels, title, sy_end_ratio(consist), float(speed),
+                           spec.name, weighting, bool(include_end), float(vmin_kmh),
+                           float(vmax_kmh), len(consist.cars))

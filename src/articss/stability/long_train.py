@@ -89,6 +89,8 @@ from types import MappingProxyType
 
 import numpy as np
 
+from ..results import field_keys, result_dict
+
 __all__ = ["UnitCell", "LongTrainLimit", "cell_indices", "unit_cell", "long_train_limit"]
 
 KMH = 1.0 / 3.6
@@ -216,14 +218,11 @@ def unit_cell(params=None, model: str = "II", n_cars: int = 7, options=None) -> 
     -------
     UnitCell
     """
-    from ..consist import articulated
-    from ..models.lateral import LateralOptions, lateral_model
+    from ..models.factory import ModelPoint
 
     if n_cars < 7:
         raise ValueError(f"n_cars must be >= 7 to have three inner cells, got {n_cars}")
-    consist = articulated(n_cars, model=model, params=params)
-    lat = (lateral_model(consist, options=options) if isinstance(options, LateralOptions)
-           else lateral_model(consist, **dict(options or {})))
+    lat = ModelPoint(params, n_cars, model, options=options).model()
     mats = {k: v.toarray() for k, v in lat.sparse_matrices().items()}
     mid = (n_cars + 1) // 2
 
@@ -323,16 +322,10 @@ class LongTrainLimit:
         Returns
         -------
         dict
+            Every field but ``pinch_z``, ``bloch_phase_rad`` and the cell, then ``message``.
         """
-        return {
-            "speed_kmh": self.speed_kmh, "frequency_hz": self.frequency_hz,
-            "spatial_rate_per_m": self.spatial_rate_per_m, "grows_towards": self.grows_towards,
-            "phase_per_cell_rad": self.phase_per_cell_rad,
-            "bloch_speed_kmh": self.bloch_speed_kmh,
-            "bloch_frequency_hz": self.bloch_frequency_hz, "cell_length_m": self.cell_length_m,
-            "iterations": self.iterations, "gbz_gap_min": self.gbz_gap_min,
-            "gbz_checked": self.gbz_checked, "message": self.message,
-        }
+        return result_dict(self, (*field_keys(self, omit=("pinch_z", "bloch_phase_rad", "cell")),
+                                  "message"))
 
 
 # ---------------------------------------------------------------------------- Bloch

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..checks import KMH, check_speed, warn_if_kmh
+from ..plotting.stability import mode_shape_plot
+from ..results import result_dict
 from ..signals import resolve_label
 
 __all__ = ["Mode", "ModalResult", "mode_from_eigenpair", "modal_result", "modes"]
@@ -86,18 +88,17 @@ class Mode:
         Returns
         -------
         dict
+            ``frequency_hz``, ``damped_frequency_hz``, ``damping_ratio``, the eigenvalue as
+            ``real`` and ``imag`` (1/s, rad/s) and ``largest_element``.
         """
-        return {
-            "frequency_hz": self.frequency_hz,
-            "damped_frequency_hz": self.damped_frequency_hz,
-            "damping_ratio": self.damping_ratio,
-            "real": float(np.real(self.eigenvalue)),
-            "imag": float(np.imag(self.eigenvalue)),
-            "largest_element": self.largest_element,
-        }
+        return result_dict(self, ("frequency_hz", "damped_frequency_hz", "damping_ratio",
+                                  ("real", "eigenvalue.real"), ("imag", "eigenvalue.imag"),
+                                  "largest_element"))
 
     def plot(self, ax=None, *, model=None, consist=None, **kw):
-        """Report-style mode-shape plot: Figure 2-12 (lateral) or Figures 3-3..3-5 (vertical).
+        """Report-style mode-shape plot: :func:`articss.plotting.mode_shape_plot`.
+
+        Figure 2-12 (lateral) or Figures 3-3..3-5 (vertical).
 
         Parameters
         ----------
@@ -108,25 +109,14 @@ class Mode:
         consist : Consist, optional
             Lateral modes: true positions along the train (default ``model.consist``).
         **kw
-            Passed to :func:`articss.plotting.mode_shape` or
-            :func:`articss.plotting.vertical.plot_vertical_mode`.
+            Passed to :func:`articss.plotting.mode_shape_plot` (``title``, ``trucks``).
 
         Returns
         -------
         control.ControlPlot
             ``cplt.figure``, ``cplt.axes[0, 0]``, ``cplt.lines``.
         """
-        if self.kind == "vertical":
-            from ..plotting.vertical import plot_vertical_mode
-
-            if model is None:
-                raise ValueError("plot needs the model (joint positions)")
-            return plot_vertical_mode(model, self, ax=ax, **kw)
-        from ..plotting.lateral import mode_shape
-
-        if consist is None and model is not None:
-            consist = model.consist
-        return mode_shape(self, ax=ax, consist=consist, **kw)
+        return mode_shape_plot(self, ax=ax, consist=consist, model=model, **kw)
 
 
 @dataclass(frozen=True)
@@ -181,8 +171,8 @@ class ModalResult:
         -------
         list of dict
         """
-        return [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
-                 "largest": m.largest_element} for m in self.modes]
+        return [result_dict(m, ("frequency_hz", "damping_ratio", ("largest", "largest_element")))
+                for m in self.modes]
 
     def body_modes(self) -> tuple[Mode, ...]:
         """Modes whose largest element is a joint or a conventional body (car-body modes).

@@ -31,15 +31,16 @@ import scipy.linalg as sla
 from ..checks import KMH
 from ..compat import moved_names
 from ..consist import Consist
-from ..consist import rebuild as _rebuild
+from ..models.factory import ModelPoint
 from ..parameters import BASE_KEYS, INHERIT, SECTION_SPEC, UNITS, Parameters
-from ..plotting.figures import control_plot, new_axes
+from ..plotting.stability import tornado_plot
+from ..results import csv_text, result_dict
 from .search import critical_speed
 
-__all__ = ["Sensitivity", "SensitivityResult", "sensitivities", "critical_speed_derivative",
-           "plot_tornado"]
+__all__ = ["Sensitivity", "SensitivityResult", "sensitivities", "critical_speed_derivative"]
 
-__getattr__ = moved_names(__name__, {"rebuild": "articss.consist:rebuild"})
+__getattr__ = moved_names(__name__, {"rebuild": "articss.consist:rebuild",
+                                     "plot_tornado": "articss.plotting.stability:tornado_plot"})
 
 # Absolute forward-difference step for keys whose baseline value is 0, by unit: a central
 # relative step is impossible there (and most are non-negative). Linear keys make the size
@@ -88,10 +89,9 @@ class Sensitivity:
             eigenvalue split into ``dlambda_dp_real`` and ``dlambda_dp_imag`` (1/s per unit
             of the parameter).
         """
-        return {"key": self.key, "value": self.value, "unit": self.unit,
-                "derivative_kmh": self.derivative_kmh, "elasticity": self.elasticity,
-                "dlambda_dp_real": float(self.dlambda_dp.real),
-                "dlambda_dp_imag": float(self.dlambda_dp.imag)}
+        return result_dict(self, ("key", "value", "unit", "derivative_kmh", "elasticity",
+                                  ("dlambda_dp_real", "dlambda_dp.real"),
+                                  ("dlambda_dp_imag", "dlambda_dp.imag")))
 
 
 @dataclass(frozen=True)
@@ -159,19 +159,13 @@ class SensitivityResult:
         -------
         str
             A header row (the :meth:`records` keys; only ``key`` when there are no items),
-            then one row per item.
+            then one row per item (:func:`articss.results.csv_text`).
         """
         rows = self.records()
-        names = list(rows[0]) if rows else ["key"]
-        lines = [",".join(names)] + [",".join(str(r[n]) for n in names) for r in rows]
-        text = "\n".join(lines) + "\n"
-        if path is not None:
-            with open(path, "w", encoding="utf-8") as fh:
-                fh.write(text)
-        return text
+        return csv_text(rows, None if rows else ["key"], path=path)
 
     def plot(self, top: int = 15, ax=None):
-        """Tornado chart; see :func:`plot_tornado`.
+        """Tornado chart: :func:`articss.plotting.tornado_plot`.
 
         Parameters
         ----------
@@ -184,7 +178,7 @@ class SensitivityResult:
         -------
         control.ControlPlot
         """
-        return plot_tornado(self, top=top, ax=ax)
+        return tornado_plot(self, top=top, ax=ax)
 
 
 def _default_keys(consist: Consist) -> list[str]:
@@ -211,16 +205,13 @@ def _unit(key: str) -> str:
     return UNITS[key]
 
 
-def _state_matrix(consist: Consist, params: Parameters, speed: float, options) -> np.ndarray:
-    from ..models.lateral import lateral_model
-
-    return lateral_model(_rebuild(consist, params), **dict(options or {})).first_order().A(speed)
+def _state_matrix(point: ModelPoint, overrides: Mapping, speed: float) -> np.ndarray:
+    return point.replace(overrides).model().first_order().A(speed)
 
 
-def _dA_dp(consist: Consist, key: str, speed: float, rel_step: float, options):
+def _dA_dp(point: ModelPoint, key: str, speed: float, rel_step: float):
     """(dA/dp, p) by central (or, at p = 0, forward) difference of the assembled matrices."""
-    params = consist.params
-    p = _value(params, key)
+    p = _value(point.params, key)
     if p != 0.0:
         h = rel_step * abs(p)
         lo, hi = p - h, p + h
@@ -228,12 +219,12 @@ def _dA_dp(consist: Consist, key: str, speed: float, rel_step: float, options):
         h = _ZERO_STEP.get(_unit(key), 1e-6)
         lo, hi = 0.0, h
     try:
-        A_hi = _state_matrix(consist, params.replace(**{key: hi}), speed, options)
-        A_lo = _state_matrix(consist, params.replace(**{key: lo}), speed, options)
+        A_hi = _state_matrix(point, {key: hi}, speed)
+        A_lo = _state_matrix(point, {key: lo}, speed)
     except ValueError:
         # e.g. a strictly positive key whose lower point is rejected: fall back to forward.
-        A_hi = _state_matrix(consist, params.replace(**{key: p + h}), speed, options)
-        A_lo = _state_matrix(consist, params, speed, options)
+        A_hi = _state_matrix(point, {key: p + h}, speed)
+        A_lo = _state_matrix(point, {}, speed)
         lo, hi = p, p + h
     return (A_hi - A_lo) / (hi - lo), p
 
@@ -280,9 +271,8 @@ def sensitivities(consist: Consist, keys: Iterable[str] | None = None, vmin_kmh:
         If the consist is stable throughout the range (no critical speed), or is already
         unstable at ``vmin_kmh`` (the boundary lies outside the range).
     """
-    from ..models.lateral import lateral_model
-
-    model = lateral_model(consist, **dict(options or {}))
+    point = ModelPoint.of(consist, options)
+    model = point.model()
     crit = critical if critical is not None else critical_speed(model, vmin_kmh, vmax_kmh,
                                                                 tol_kmh=1e-4)
     if crit.speed_kmh is None:
@@ -306,7 +296,7 @@ def sensitivities(consist: Consist, keys: Iterable[str] | None = None, vmin_kmh:
 
     items, irrelevant = [], []
     for key in (list(keys) if keys is not None else _default_keys(consist)):
-        dA, p = _dA_dp(consist, key, v, rel_step, options)
+        dA, p = _dA_dp(point, key, v, rel_step)
         if not np.any(dA):
             irrelevant.append(key)
             continue
@@ -336,36 +326,3 @@ def critical_speed_derivative(consist: Consist, key: str, **kw) -> float:
     """
     res = sensitivities(consist, keys=[key], **kw)
     return res[key].derivative_kmh if res.items else 0.0
-
-
-def plot_tornado(result: SensitivityResult, top: int = 15, ax=None, title: str | None = None):
-    """Tornado chart of the critical-speed elasticities, largest on top.
-
-    Parameters
-    ----------
-    result : SensitivityResult
-        From :func:`sensitivities`.
-    top : int
-        Number of parameters shown (default 15).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on.
-    title : str, optional
-        Axes title.
-
-    Returns
-    -------
-    control.ControlPlot
-        Bars are in ``cplt.axes[0, 0].patches`` (no lines).
-    """
-    items = [s for s in result.items if s.elasticity != 0.0][:top]
-    ax = new_axes(ax, figsize=(7, 0.35 * max(len(items), 4) + 1.2), constrained_layout=True)
-    e = np.array([s.elasticity for s in items])[::-1]
-    names = [s.key for s in items][::-1]
-    ax.barh(np.arange(len(e)), e, color=np.where(e >= 0, "C2", "C3"))
-    ax.set_yticks(np.arange(len(e)), names)
-    ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlabel("elasticity (p / V_c) dV_c/dp (-)")
-    ax.set_title(title or f"Critical-speed sensitivity at V_c = {result.critical_speed_kmh:.1f}"
-                 " km/h")
-    ax.grid(True, axis="x", alpha=0.3)
-    return control_plot(ax)

@@ -308,7 +308,8 @@ def applies(model, method: str) -> bool:
 
 def point_model(overrides: Mapping, n_cars: int = 10, model: str = "II", params=None,
                 blocks=None, options: Mapping | None = None):
-    """The lateral model of one map point, as :func:`articss.studies.critical_point` builds it.
+    """The lateral model of one map point, as :func:`articss.studies.critical_point` builds it
+    (through :class:`articss.models.factory.ModelPoint`).
 
     Parameters
     ----------
@@ -327,24 +328,14 @@ def point_model(overrides: Mapping, n_cars: int = 10, model: str = "II", params=
     -------
     LateralModel
     """
-    from ..consist import articulated, mixed
-    from ..models.lateral import lateral_model
-    from ..parameters import load_parameters
+    from ..models.factory import ModelPoint
 
-    p = (params or load_parameters()).replace(**dict(overrides))
-    consist = mixed(blocks, p) if blocks is not None else articulated(n_cars, model, p)
-    return lateral_model(consist, **dict(options or {}))
+    return ModelPoint(params, n_cars, model, blocks, options).replace(overrides).model()
 
 
 def _row(res, obtained: str) -> dict:
     """A :func:`articss.studies.critical_point` row of a result (first crossing only)."""
-    ranges = [list(r) for r in res.unstable_ranges_kmh]
-    return {"critical_speed_kmh": res.speed_kmh, "frequency_hz": res.frequency_hz,
-            "damping_ratio": res.damping_ratio, "largest_element": res.largest_element,
-            "stable_throughout": res.stable, "unstable_at_vmin": res.unstable_at_vmin,
-            "restabilises": False, "unstable_ranges_kmh": ranges, "outcome": res.outcome,
-            "message": res.message, "method": res.method, "notes": list(res.notes),
-            "full_search": False, "obtained": obtained, "verified": res.verified}
+    return {**res.row(), "full_search": False, "obtained": obtained, "verified": res.verified}
 
 
 def _window(model, v_kmh: float) -> np.ndarray:

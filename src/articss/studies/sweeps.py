@@ -22,8 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..models.factory import ModelPoint
 from ..parallel import run
-from ..parameters import Parameters, load_parameters
+from ..parameters import Parameters
+from ..results import csv_text, jsonable
 
 __all__ = ["StudyTable", "sweep", "grid", "critical_point", "OUTCOMES", "outcome_of"]
 
@@ -98,31 +100,30 @@ class StudyTable:
         return self.columns[name]
 
     def records(self) -> list[dict]:
-        """Rows as dictionaries; NaN becomes None. A 1-D sweep's key is also ``value``.
+        """Rows as JSON-ready dictionaries (:func:`articss.results.jsonable`); NaN (no value:
+        a stable point's critical speed) becomes None. A 1-D sweep's key is also ``value``.
 
         Returns
         -------
         list of dict
-            One per parameter point, keyed by column name (an empty ``largest_element``
-            becomes None); with one varied key, also ``value`` (that key's value).
+            One per parameter point, keyed by column name (an empty text, e.g. a stable
+            point's ``largest_element``, becomes None); with one varied key, also ``value``
+            (that key's value).
         """
         out = []
-        names = list(self.columns)
-        for i in range(len(self)):
-            row = {}
-            for n in names:
-                v = self.columns[n][i]
-                if isinstance(v, (float, np.floating)):
-                    v = None if np.isnan(v) else float(v)
-                elif isinstance(v, np.bool_):
-                    v = bool(v)
-                elif isinstance(v, np.str_):
-                    v = str(v) or None
-                row[n] = v
+        for cells in self._rows():
+            row = {n: jsonable(v, nonfinite="none") for n, v in cells.items()}
+            row = {n: None if v == "" else v for n, v in row.items()}
             if len(self.keys) == 1:
                 row["value"] = row[self.keys[0]]
             out.append(row)
         return out
+
+    def _rows(self):
+        """The rows as ``{column: cell}`` (numpy cells as stored)."""
+        names = list(self.columns)
+        for i in range(len(self)):
+            yield {n: self.columns[n][i] for n in names}
 
     def to_csv(self, path=None) -> str:
         """Write (and return) the table as CSV text.
@@ -135,29 +136,10 @@ class StudyTable:
         Returns
         -------
         str
-            A header row of the column names, then one row per point (NaN as an empty cell).
+            A header row of the column names, then one row per point
+            (:func:`articss.results.csv_text`: NaN as an empty cell, floats by ``repr``).
         """
-        names = list(self.columns)
-        lines = [",".join(names)]
-        for i in range(len(self)):
-            cells = []
-            for n in names:
-                v = self.columns[n][i]
-                if isinstance(v, (float, np.floating)):
-                    cells.append("" if np.isnan(v) else repr(float(v)))
-                elif isinstance(v, np.bool_):
-                    cells.append(str(bool(v)).lower())
-                else:
-                    text = str(v)
-                    if any(ch in text for ch in ',"\n'):
-                        text = '"' + text.replace('"', '""') + '"'
-                    cells.append(text)
-            lines.append(",".join(cells))
-        text = "\n".join(lines) + "\n"
-        if path is not None:
-            with open(path, "w", encoding="utf-8") as fh:
-                fh.write(text)
-        return text
+        return csv_text(self._rows(), list(self.columns), path=path)
 
     def grid(self, column: str = "critical_speed_kmh") -> np.ndarray:
         """For an n-D grid study, ``column`` reshaped to the grid (axes in ``keys`` order).
@@ -224,47 +206,31 @@ def critical_point(overrides: Mapping, n_cars: int = 10, model: str = "II",
         ``outcome`` (:data:`OUTCOMES`), ``message``, ``method``, ``notes`` and
         ``full_search``.
     """
-    return _point(overrides, n_cars=n_cars, model=model, params=params, blocks=blocks,
-                  vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options, method=method,
-                  step_kmh=step_kmh, full_search=full_search, plant=plant)
+    return _point(overrides, ModelPoint(params, n_cars, model, blocks, options),
+                  vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, method=method, step_kmh=step_kmh,
+                  full_search=full_search, plant=plant)
 
 
-def _point(overrides: Mapping, n_cars, model, params, blocks, vmin_kmh, vmax_kmh, options,
-           method, step_kmh=None, limit_blas: bool = True, full_search: bool = False,
+def _point(overrides: Mapping, base: ModelPoint, vmin_kmh, vmax_kmh, method, step_kmh=None,
+           limit_blas: bool = True, full_search: bool = False,
            plant: Callable | None = None) -> dict:
-    """:func:`critical_point`; ``limit_blas=False`` inside a BLAS limit held by the caller."""
-    from ..consist import articulated, mixed
-    from ..models.lateral import lateral_model
+    """:func:`critical_point` at ``base`` with ``overrides``; ``limit_blas=False`` inside a
+    BLAS limit held by the caller."""
     from ..stability.search import critical_speed
 
-    p = (params or load_parameters()).replace(**dict(overrides))
-    consist = mixed(blocks, p) if blocks is not None else articulated(n_cars, model, p)
     # A study reports the first crossing only: stop the scan there (the critical speed,
     # frequency and mode are identical to the full search's; "scan" has no such option).
     first_only = method != "scan" and not full_search
-    lat = lateral_model(consist, **dict(options or {}))
+    lat = _model_of(base, overrides)
     res = critical_speed(lat if plant is None else plant(lat), vmin_kmh=vmin_kmh,
                          vmax_kmh=vmax_kmh, method=method, step_kmh=step_kmh,
                          first_crossing_only=first_only, limit_blas=limit_blas)
-    ranges = [list(r) for r in res.unstable_ranges_kmh]
-    return {"critical_speed_kmh": res.speed_kmh, "frequency_hz": res.frequency_hz,
-            "damping_ratio": res.damping_ratio, "largest_element": res.largest_element,
-            "stable_throughout": res.stable, "unstable_at_vmin": res.unstable_at_vmin,
-            "restabilises": any(hi is not None for _, hi in ranges),
-            "unstable_ranges_kmh": ranges, "outcome": outcome_of(res),
-            "message": res.message, "method": res.method, "notes": list(res.notes),
-            "full_search": not first_only}
+    return {**res.row(), "full_search": not first_only}
 
 
-def _check_point(params: Parameters, n_cars, model, blocks) -> None:
-    """Build the consist of a point once (cheap: no matrices), so that an override of an
-    element the consist does not have fails here, not in a worker."""
-    from ..consist import articulated, mixed
-
-    if blocks is not None:
-        mixed(blocks, params)
-    else:
-        articulated(n_cars, model, params)
+def _model_of(base: ModelPoint, overrides: Mapping):
+    """The lateral model of one point of a study (picklable with ``functools.partial``)."""
+    return base.replace(overrides).model()
 
 
 def _run(points: list[dict], n_jobs, progress, backend, continuation=False, shape=None,
@@ -284,8 +250,7 @@ def _run(points: list[dict], n_jobs, progress, backend, continuation=False, shap
         return [{**r, "obtained": "direct"} for r in run(
             point, points, n_jobs=n_jobs, progress=progress, backend=backend)]
     pieces = cont.strips(cont.serpentine(shape or (len(points),)), opts.strip)
-    build = functools.partial(cont.point_model, **{k: kw[k] for k in (
-        "n_cars", "model", "params", "blocks", "options")})
+    build = functools.partial(_model_of, kw["base"])
     strip = functools.partial(cont.run_strip, point=point, build=build, opts=opts,
                               vmin_kmh=kw["vmin_kmh"], vmax_kmh=kw["vmax_kmh"],
                               method=kw["method"])
@@ -394,15 +359,13 @@ def sweep(key: str, values: Sequence[float], n_cars: int = 10, model: str = "II"
     values = [float(v) for v in values]
     if not values:
         raise ValueError("values is empty")
-    base = params or load_parameters()
-    # Validate early, in this process: keys, values and the consist they address.
-    _check_point(base.replace(**{key: values[0]}, **{k: values[0] for k in linked}),
-                 n_cars, model, blocks)
+    base = ModelPoint(params, n_cars, model, blocks, options)
     points = [{key: v, **{k: v for k in linked}} for v in values]
-    res = _run(points, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
-               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
-               method=method, step_kmh=step_kmh, full_search=full_search, plant=plant,
-               continuation=continuation)
+    # Validate early, in this process: keys, values and the consist they address (cheap).
+    base.replace(points[0]).consist()
+    res = _run(points, n_jobs, progress, backend, base=base, vmin_kmh=vmin_kmh,
+               vmax_kmh=vmax_kmh, method=method, step_kmh=step_kmh, full_search=full_search,
+               plant=plant, continuation=continuation)
     return _with_provenance(_table([key, *linked], points, res), res)
 
 
@@ -467,12 +430,12 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
     keys = list(axes)
     if not keys:
         raise ValueError("axes is empty")
-    base = params or load_parameters()
+    base = ModelPoint(params, n_cars, model, blocks, options)
     for k in keys:
         vals = list(axes[k])
         if not vals:
             raise ValueError(f"axis {k!r} is empty")
-        _check_point(base.replace(**{k: vals[0]}), n_cars, model, blocks)
+        base.replace({k: vals[0]}).consist()
     linked = dict(linked or {})
     for lk, ak in linked.items():
         if ak not in keys:
@@ -480,8 +443,7 @@ def grid(axes: Mapping[str, Sequence[float]], n_cars: int = 10, model: str = "II
     points = [dict(zip(keys, combo, strict=True))
               for combo in itertools.product(*[[float(v) for v in axes[k]] for k in keys])]
     calls = [{**pt, **{lk: pt[ak] for lk, ak in linked.items()}} for pt in points]
-    res = _run(calls, n_jobs, progress, backend, n_cars=n_cars, model=model, params=base,
-               blocks=blocks, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, options=options,
-               method=method, step_kmh=step_kmh, full_search=full_search, plant=plant,
-               continuation=continuation, shape=[len(axes[k]) for k in keys])
+    res = _run(calls, n_jobs, progress, backend, base=base, vmin_kmh=vmin_kmh,
+               vmax_kmh=vmax_kmh, method=method, step_kmh=step_kmh, full_search=full_search,
+               plant=plant, continuation=continuation, shape=[len(axes[k]) for k in keys])
     return _with_provenance(_table(keys, points, res), res)
