@@ -280,6 +280,15 @@ def results():
         "articss.contact.hertz.HertzResult": hertz_contact(table, 75e3),
         "articss.contact.loads.StaticLoads": static_loads(c3),
     })
+    from articss.nonlinear import nonlinear_model, simulate
+
+    run = simulate(nonlinear_model(articss.articulated(1)), 0.3, V=60.0,
+                   x0={"truck1_ws1_y": 1e-3}, max_evaluations=200)
+    out.update({
+        "articss.nonlinear.results.NonlinearResponse": run,
+        "articss.nonlinear.results.RunEvent": run.events[-1],
+        "articss.nonlinear.results.SolverStats": run.stats,
+    })
     return out
 
 

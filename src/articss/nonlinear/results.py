@@ -18,10 +18,12 @@ A run that stops early holds only the states it computed: no NaN, no extrapolati
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import control as ct
 import numpy as np
+
+from ..results import nonfinite_as_none, result_dict
 
 __all__ = ["RunEvent", "SolverStats", "NonlinearResponse", "EVENTS", "STATUSES"]
 
@@ -63,17 +65,16 @@ class RunEvent:
     terminal: bool = True
 
     def to_dict(self) -> dict:
-        """The event as plain values (JSON-ready; NaN as None).
+        """The event as plain values (JSON-ready; a value or limit that does not apply is None).
 
         Returns
         -------
         dict
+            ``name``, ``time_s``, ``where``, ``value``, ``limit``, ``message``, ``terminal``.
         """
-        out = asdict(self)
-        for k in ("value", "limit"):
-            if not np.isfinite(out[k]):
-                out[k] = None
-        return out
+        return result_dict(self, ["name", ("time_s", "time"), "where",
+                                  ("value", nonfinite_as_none("value")),
+                                  ("limit", nonfinite_as_none("limit")), "message", "terminal"])
 
 
 @dataclass(frozen=True)
@@ -124,16 +125,17 @@ class SolverStats:
     atol: float
 
     def to_dict(self) -> dict:
-        """The statistics as plain values.
+        """The statistics as plain values (the stiffness None where not measured).
 
         Returns
         -------
         dict
         """
-        out = asdict(self)
-        if not np.isfinite(out["stiffness"]):
-            out["stiffness"] = None
-        return out
+        return result_dict(self, ["method", "reason", "evaluations", "calls", "steps",
+                                  "jacobians", "lu", "wall_time_s", "output_time_s",
+                                  "rhs_cost_s", ("stiffness_per_s",
+                                                 nonfinite_as_none("stiffness")),
+                                  "rtol", "atol"])
 
 
 class NonlinearResponse(ct.TimeResponseData):
@@ -247,6 +249,5 @@ class NonlinearResponse(ct.TimeResponseData):
         -------
         dict
         """
-        return {"status": self.status, "duration_s": float(self.time[-1] - self.time[0])
-                if len(self.time) else 0.0, "events": [e.to_dict() for e in self.events],
-                "stats": self.stats.to_dict(), "notes": list(self.notes)}
+        return result_dict(self, ["status", ("duration_s", lambda r: r.time[-1] - r.time[0]),
+                                  "events", "stats", "notes"])
