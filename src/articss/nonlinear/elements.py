@@ -277,6 +277,10 @@ class Suspension:
         self.roll_ws = np.array([r[1] for r in roll], dtype=int)
         self.roll_coef = np.array([r[2] for r in roll], dtype=float)
         self.roll_force = np.array([r[3] for r in roll], dtype=bool)
+        # the correction as one operator from the wheelsets to the elements
+        n_ws = 1 + max([e.wheelset for e in elements if e.wheelset is not None], default=-1)
+        self._roll_op = RowOperator(sp.csr_matrix(
+            (self.roll_coef, (self.roll_el, self.roll_ws)), shape=(len(els), max(n_ws, 1))))
         # one group per kind with a characteristic: (characteristic, its elements, the plain
         # dampers among them (local positions), the series dampers (local, state positions))
         self.groups = []
@@ -326,8 +330,10 @@ class Suspension:
             Per wheelset ``phi - (Gamma/a) rel`` and its rate ``(n_ws, m)``.
         """
         if self.roll_el.size:
-            d[self.roll_el] += self.roll_coef[:, None] * roll_corr[self.roll_ws]
-            v[self.roll_el] += self.roll_coef[:, None] * roll_rate[self.roll_ws]
+            m = d.shape[1]
+            both = self._roll_op @ np.concatenate([roll_corr, roll_rate], axis=1)
+            d += both[:, :m]
+            v += both[:, m:]
 
     def forces(self, d, v, z):
         """Forces of every element and the rates of the damper strokes.

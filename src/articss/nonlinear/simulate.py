@@ -74,11 +74,12 @@ class _Run:
             self._s = None
         # the speed was checked over the run (simulate); a constant needs no work per call
         self._v = None if callable(V) else np.array([float(V)])
+        self._u1 = np.zeros((self.dyn.n_inputs, 1))
 
     def speed(self, t):
         if self._v is not None:
-            return self._v if np.ndim(t) == 0 or np.size(t) == 1 else np.full(np.size(t),
-                                                                              self._v[0])
+            size = np.size(t)
+            return self._v if size == 1 else self._v.repeat(size)
         return np.atleast_1d(np.asarray(self.V(t), float)) * np.ones(np.size(t))
 
     def inputs(self, t, x):
@@ -111,8 +112,19 @@ class _Run:
         self.calls += 1
         self.evaluations += m
         v = self.speed(t)
-        ev = self.dyn.evaluate(x, self.inputs(t, x), np.repeat(v, m) if v.size == 1 else v,
-                               self.curvature, self.cant)
+        if m == 1 and self.actuators is None:
+            # the solvers' case: one column, the track rows of a kept input buffer refreshed
+            u = self._u1
+            if self.track is not None:
+                s = np.interp(t, *self._s) if self._s is not None else v * t
+                w, wd = self.track.at_distance(np.atleast_1d(s), v)
+                k = 3 * self.dyn.n_ws
+                u[:k, 0] = w.ravel()
+                u[k:2 * k, 0] = wd.ravel()
+        else:
+            u = self.inputs(t, x)
+        ev = self.dyn.evaluate(x, u, v if v.size == m else np.repeat(v, m), self.curvature,
+                               self.cant)
         if ev.outside.any():
             self.outside = True
         return ev.xdot.reshape(y.shape)
@@ -182,7 +194,7 @@ def _choose(method, run: _Run, x0, t0):
 
 def simulate(model, t, *, V, track: TrackExcitation | None = None, x0=None, actuators=None,
              curvature: float = 0.0, cant: float = 0.0, method: str = "auto",
-             rtol: float = 1e-6, atol: float | None = None, max_step: float | None = None,
+             rtol: float = 1e-4, atol: float | None = None, max_step: float | None = None,
              output_step: float = DEFAULT_OUTPUT_STEP,
              climb_distance_m: float = CLIMB_DISTANCE_M,
              max_evaluations: int = 5_000_000) -> NonlinearResponse:
@@ -211,7 +223,8 @@ def simulate(model, t, *, V, track: TrackExcitation | None = None, x0=None, actu
     method : {"auto", "RK45", "DOP853", "BDF", "Radau", "LSODA"}
         Solver; ``"auto"`` measures the stiffness at the start (:data:`STIFF_RATE`).
     rtol : float
-        Relative tolerance.
+        Relative tolerance (default 1e-4: outputs within 3e-4 of their largest value of a
+        run at 1e-9, measured; docs/nonlinear.md).
     atol : float, optional
         Absolute tolerance of the displacements (m, rad); rates get 10 times it and the
         damper strokes the same. Default ``1e-3 rtol``.

@@ -66,7 +66,9 @@ class TrackExcitation:
         return self.x0 + self.dx * (self.coef.shape[2] - 2)
 
     def __post_init__(self):
-        object.__setattr__(self, "_given", tuple(i for i, g in enumerate(self.given) if g))
+        # the given signals only, their coefficients (4, n_given, n + 1) contiguous
+        rows = [i for i, g in enumerate(self.given) if g]
+        object.__setattr__(self, "_given", (rows, np.ascontiguousarray(self.coef[:, rows, :])))
 
     def at_distance(self, s, V):
         """The track under every wheelset when the leading one has run ``s``.
@@ -87,15 +89,14 @@ class TrackExcitation:
         # from x0 plus one (zero) padding interval: outside the profile the track is perfect
         p = (self.start - self.x0 + self.dx) + s[None, :] - self.positions[:, None]
         j = (p * (1.0 / self.dx)).astype(np.intp)
-        np.clip(j, 0, self.coef.shape[2] - 1, out=j)
+        np.minimum(np.maximum(j, 0, out=j), self.coef.shape[2] - 1, out=j)
         h = p - self.dx * j
+        rows, coef = self._given
+        c = coef[:, :, j]                        # (4, n_given, n_ws, m): one gather
         w = np.zeros((3,) + p.shape)
         wd = np.zeros((3,) + p.shape)
-        v = np.asarray(V, float)[None, :]
-        for i in self._given:                    # only the signals given
-            c0, c1, c2, c3 = self.coef[:, i, j]
-            w[i] = ((c0 * h + c1) * h + c2) * h + c3
-            wd[i] = ((3.0 * c0 * h + 2.0 * c1) * h + c2) * v
+        w[rows] = ((c[0] * h + c[1]) * h + c[2]) * h + c[3]
+        wd[rows] = ((3.0 * c[0] * h + 2.0 * c[1]) * h + c[2]) * np.asarray(V, float)[None, :]
         return w, wd
 
     def inputs(self, t, V) -> np.ndarray:

@@ -320,8 +320,9 @@ class TableGeometry:
         u = (1e3 * y_m - self.y0_mm) / self.step_mm
         n = self.values.shape[2]
         outside = (u < 0) | (u > n - 1)
-        j = np.clip(u.astype(np.intp), 0, n - 2)     # u >= 0 inside: truncation is floor
-        f = np.clip(u - j, 0.0, 1.0)
+        j = u.astype(np.intp)                          # u >= 0 inside: truncation is floor
+        np.minimum(np.maximum(j, 0, out=j), n - 2, out=j)
+        f = u - j                                      # in [0, 1] inside the table
         side = np.arange(2).reshape((2,) + (1,) * (y_m.ndim - 1))
         lo, hi = self.values[:, side, j], self.values[:, side, j + 1]
         return lo + (hi - lo) * f, (hi - lo) * (1e3 / self.step_mm), outside
@@ -670,8 +671,8 @@ class WheelRail:
         # normal force from N cos(theta) + s F sin(theta) = Z (the creep force carries part of
         # the load, much of it in flange contact): F/N from Kalker's linear law at
         # N = Z / cos(theta), bounded by mu (the saturated value), then the chosen law at N
-        n = z / cos_t
-        share = np.clip(creep(n, "linear")[1] / n, -self.mu, self.mu)
+        n = z / np.maximum(cos_t, 0.1)
+        share = np.minimum(np.maximum(creep(n, "linear")[1] / n, -self.mu), self.mu)
         n = z / np.maximum(cos_t + _SIDE * share * sin_t, 0.1)
         fx, fl, mz = creep(n, self.law)
         ratio = (np.hypot(fx, fl) / n).max(axis=0) / self.mu
