@@ -310,7 +310,6 @@ class ConsistDynamics:
         self.output_labels, self.output_units = tuple(labels), tuple(units)
         self._spec = spec
         self._floor = np.array(rows) if rows else np.zeros((0, self.n_dof))
-        self._need_wheels = "wheels" in groups
 
     def outputs(self, x, u, V, curvature: float = 0.0, cant: float = 0.0,
                 ev: Evaluation | None = None) -> np.ndarray:

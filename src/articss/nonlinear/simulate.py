@@ -182,7 +182,15 @@ def _choose(method, run: _Run, x0, t0):
         jac = run.dyn.jacobian(x0, u, v, run.curvature, run.cant)
         run.evaluations += jac.shape[1] + 1
         with blas_limits():
-            rho = float(np.max(np.abs(np.linalg.eigvals(jac))))
+            if jac.shape[0] <= 600:
+                rho = float(np.max(np.abs(np.linalg.eigvals(jac))))
+            else:  # a long consist: the largest modulus alone, by Arnoldi on the sparse form
+                import scipy.sparse as sp
+                from scipy.sparse.linalg import eigs
+
+                lam = eigs(sp.csr_matrix(jac), k=1, which="LM", return_eigenvectors=False,
+                           tol=1e-3)
+                rho = float(np.max(np.abs(lam)))
     if method != "auto":
         return method, "given", rho
     if rho > STIFF_RATE:
