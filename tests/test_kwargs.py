@@ -95,6 +95,14 @@ def _parser():
     return Parser(prog="x", no_such_option=1)
 
 
+def _nonlinear():
+    return articss.nonlinear_model(articss.articulated(1))
+
+
+def _run():
+    return articss.nonlinear.simulate(_nonlinear(), 0.05, V=50.0)
+
+
 KWARG_CALLS = {
     "articss.cli.common.Parser.__init__": _parser,
     "articss.models.factory.ModelPoint.replace": lambda: articss.ModelPoint(n_cars=1).replace(
@@ -120,6 +128,11 @@ KWARG_CALLS = {
         no_such_option=1),
     "articss.stability.modal.ModalResult.plot": lambda: articss.modes(_lateral(), 50.0).plot(
         no_such_option=1),
+    "articss.nonlinear.model.NonlinearConsist.linearize": lambda: _nonlinear().linearize(
+        _nonlinear().centred_state(), 0, params={"V": 50.0}, no_such_option=1),
+    "articss.nonlinear.results.NonlinearResponse.plot": lambda: _run().plot(no_such_option=1),
+    "articss.plotting.nonlinear.plot_response": lambda: articss.plotting.nonlinear.plot_response(
+        _run(), no_such_option=1),
     "articss.stability.sensitivity.critical_speed_derivative":
         lambda: articss.stability.critical_speed_derivative(
             articss.articulated(1), "conicity", no_such_option=1),

@@ -282,8 +282,8 @@ def results():
     })
     from articss.nonlinear import nonlinear_model, simulate
 
-    run = simulate(nonlinear_model(articss.articulated(1)), 0.3, V=60.0,
-                   x0={"truck1_ws1_y": 1e-3}, max_evaluations=200)
+    run = simulate(nonlinear_model(articss.articulated(1)), 0.3, V=60.0, method="RK45",
+                   x0={"truck1_ws1_y": 1e-3}, max_evaluations=30)  # ends with an event
     out.update({
         "articss.nonlinear.results.NonlinearResponse": run,
         "articss.nonlinear.results.RunEvent": run.events[-1],

@@ -229,3 +229,21 @@ def test_bad_run_arguments_are_one_line_errors(one_car, kwargs, message):
     with pytest.raises(ValueError) as info:
         simulate(nl, 0.2, **kwargs)
     assert message in str(info.value) and "\n" not in str(info.value)
+
+
+def test_stiff_friction_is_run_by_bdf_with_the_jacobian_sparsity():
+    """Dry friction regularised over 1e-4 rad/s in the yaw dampers acts as 1e8 N m s/rad
+    near rest: the start's largest eigenvalue modulus exceeds STIFF_RATE and ``auto`` takes
+    BDF; its run agrees with RK45's (which needs many more, tiny, steps) to 1e-3."""
+    from articss.nonlinear.simulate import STIFF_RATE
+
+    nl = nonlinear_model(articss.articulated(1), suspension={
+        "secondary_yaw": {"friction_force": 1e4, "friction_velocity": 1e-4}})
+    x0 = {"truck1_ws1_y": 2e-3}
+    stiff = simulate(nl, 0.3, V=60.0, x0=x0)
+    assert stiff.stats.method == "BDF" and stiff.stats.stiffness > STIFF_RATE
+    assert stiff.stats.jacobians >= 1 and stiff.status == "completed"
+    ref = simulate(nl, 0.3, V=60.0, x0=x0, method="RK45", rtol=1e-6)
+    a, b = stiff.signal("truck1_ws1_y"), ref.signal("truck1_ws1_y")
+    assert np.abs(a - b).max() <= 1e-3 * np.abs(b).max() + 1e-7
+    assert ref.stats.evaluations > stiff.stats.evaluations

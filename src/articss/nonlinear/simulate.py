@@ -313,6 +313,7 @@ def _integrate(solver, run: _Run, model, times, x_start, climb_distance, budget)
     status = "completed"
     steps = 0
     while solver.status == "running":
+        run.outside = False          # set by any evaluation of this step beyond the table
         msg = solver.step()
         steps += 1
         if solver.status == "failed" or not np.all(np.isfinite(solver.y)):

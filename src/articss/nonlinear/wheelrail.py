@@ -323,6 +323,7 @@ class TableGeometry:
         j = u.astype(np.intp)                          # u >= 0 inside: truncation is floor
         np.minimum(np.maximum(j, 0, out=j), n - 2, out=j)
         f = u - j                                      # in [0, 1] inside the table
+        np.minimum(np.maximum(f, 0.0, out=f), 1.0, out=f)   # the end values outside
         side = np.arange(2).reshape((2,) + (1,) * (y_m.ndim - 1))
         lo, hi = self.values[:, side, j], self.values[:, side, j + 1]
         return lo + (hi - lo) * f, (hi - lo) * (1e3 / self.step_mm), outside
