@@ -113,7 +113,7 @@ def test_interconnect_with_a_linear_controller():
     (lambda: nonlinear_model(articss.articulated(1), creep_law="fastsim"), "creep_law must be"),
     (lambda: nonlinear_model(articss.articulated(1), creep_law="she"), "needs a contact"),
     (lambda: nonlinear_model(articss.articulated(1), contact=3.0), "contact must be"),
-    (lambda: nonlinear_model(articss.articulated(1), "S1002/60E1"), "expected 'WHEEL/RAIL"),
+    (lambda: nonlinear_model(articss.articulated(1), "S1002/60E1"), "give three fields"),
     (lambda: nonlinear_model(articss.articulated(1), mu=0.0), "mu must be"),
     (lambda: nonlinear_model(articss.articulated(1), outputs=["floors"]),
      "unknown output group"),
@@ -136,7 +136,7 @@ def test_speed_in_kmh_and_missing_speed_are_refused():
 
 
 def test_beyond_the_contact_table_is_refused_not_extrapolated():
-    nl = nonlinear_model(articss.articulated(1), "S1002/60E1/40/1435")
+    nl = nonlinear_model(articss.articulated(1), "S1002/60E1/40")
     lo, hi = nl.contact.y_range_m
     x = nl.centred_state()
     x[nl.state_position("truck1.ws1.y")] = hi + 1e-4

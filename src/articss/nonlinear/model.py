@@ -33,7 +33,7 @@ import control as ct
 import numpy as np
 
 from ..consist import Consist
-from ..contact import ContactTable, static_loads
+from ..contact import ContactSpec, ContactTable, static_loads
 from ..models.lateral import LateralModel, LateralOptions, lateral_model
 from ..signals import signal_names
 from .dynamics import OUTPUT_GROUPS, ConsistDynamics
@@ -256,11 +256,11 @@ def _geometry(contact, lat: LateralModel, smoothing_mm: float):
         raise ValueError("one contact table for trucks whose rolling radii r0 differ by more "
                          "than 2 mm")
     r0_model = sum(r0) / len(r0)
-    if isinstance(contact, str):
+    if isinstance(contact, (str, ContactSpec)):
         contact = contact_table(contact, r0_model)
     elif not isinstance(contact, ContactTable):
-        raise TypeError("contact must be None, a ContactTable or a spec such as "
-                        f"'S1002/60E1/40', got {type(contact).__name__}")
+        raise TypeError("contact must be None, a ContactTable, a ContactSpec or a spec such "
+                        f"as 'S1002/60E1/40', got {type(contact).__name__}")
     return TableGeometry.prepare(contact, r0_model, smoothing_mm=smoothing_mm)
 
 
@@ -275,12 +275,13 @@ def nonlinear_model(consist, contact=None, *, creep_law: str = "linear",
     ----------
     consist : Consist or LateralModel
         The consist (assembled with ``options``), or its assembled lateral model.
-    contact : None, ContactTable or str
+    contact : None, ContactTable, ContactSpec or str
         None (default): the parameter set's constant conicity, Gamma, Delta and Kalker's
         linear creep with the typed coefficients and ``w_app`` (eq. 2-5's axle load): the
         linearisation is the linear model. A :class:`articss.contact.ContactTable` (built
-        with the model's ``r0``; ``roll=True`` for a rigid wheelset) or a spec
-        ``"WHEEL/RAIL/N[/GAUGE_MM]"`` such as ``"S1002/60E1/40"`` (:func:`contact_table`):
+        with the model's ``r0``; ``roll=True`` for a rigid wheelset), or a pair as
+        :func:`articss.contact.parse_contact` reads it, such as ``"S1002/60E1/40"``
+        (:func:`articss.nonlinear.wheelrail.contact_table`: the model's ``r0``, ``roll=True``):
         rolling radii, contact angles, contact positions and roll from the table, normal
         loads from the static loads (:func:`articss.contact.static_loads`) with the
         quasi-static load transfer, Hertz ellipses at the current load.

@@ -35,15 +35,12 @@ import numpy as np
 from ..contact import (
     ContactTable,
     KalkerCoefficients,
-    contact_geometry,
     hertz_contact,
     kalker_coefficients,
-    read_profile,
-    standard_profile,
+    parse_contact,
 )
 from ..contact.creep import LAWS, PolachParameters, creep_kernel
 from ..contact.kalker import DEFAULT_POISSON, DEFAULT_SHEAR_MODULUS_PA
-from ..contact.profiles import STANDARD_PROFILES
 from .elements import rows_matrix
 
 __all__ = ["ContactRangeError", "WheelLiftError", "TableGeometry", "WheelRail",
@@ -97,18 +94,18 @@ def nadal_limit(flange_angle_rad, mu):
 
 
 def contact_table(spec, r0_m: float, *, y_max_mm: float = 15.0) -> ContactTable:
-    """A contact table from a spec ``"WHEEL/RAIL/INCLINATION[/GAUGE]"``.
+    """The contact table of a pair named as the command line names it, for a rigid wheelset.
 
-    ``"S1002/60E1/40"`` is S1002 on 60E1 at 1:40 on 1435 mm gauge; a part that is not a
-    standard profile name is read as a profile file (:func:`articss.contact.read_profile`).
-    The wheelset is a rigid body (``roll=True``) with the tape-circle radius ``r0``.
+    The spec is read by :func:`articss.contact.parse_contact` (``"S1002/60E1/40"``, files
+    with commas) with the model's rolling radius as the tape-circle radius, and its table built
+    with ``roll=True`` (:meth:`articss.contact.ContactSpec.table`, cached).
 
     Parameters
     ----------
-    spec : str
-        The spec.
+    spec : str or articss.contact.ContactSpec
+        The pair; a ``ContactSpec`` keeps its own radius (it must match ``r0``).
     r0_m : float
-        Rolling radius of the model (m): the wheel's tape-circle radius.
+        Rolling radius of the model (m).
     y_max_mm : float
         Lateral range of the table (mm).
 
@@ -119,29 +116,10 @@ def contact_table(spec, r0_m: float, *, y_max_mm: float = 15.0) -> ContactTable:
     Raises
     ------
     ValueError
-        A malformed spec (one line naming it), or what the contact functions refuse.
+        What :func:`articss.contact.parse_contact` or the contact functions refuse (one line).
     """
-    parts = str(spec).split("/")
-    if len(parts) not in (3, 4):
-        raise ValueError(f"contact spec {spec!r}: expected 'WHEEL/RAIL/INCLINATION[/GAUGE_MM]', "
-                         "e.g. 'S1002/60E1/40'")
-    try:
-        incl = float(parts[2])
-        gauge = float(parts[3]) if len(parts) == 4 else 1435.0
-    except ValueError:
-        raise ValueError(f"contact spec {spec!r}: inclination (1:N, give N) and gauge (mm) "
-                         "must be numbers") from None
-    if not (math.isfinite(incl) and incl >= 0):
-        raise ValueError(f"contact spec {spec!r}: inclination N of 1:N must be >= 0")
-
-    def profile(name, kind):
-        if name.upper() in STANDARD_PROFILES:
-            return standard_profile(name)
-        return read_profile(name, kind)
-
-    return contact_geometry(profile(parts[0], "wheel"), profile(parts[1], "rail"),
-                            gauge_mm=gauge, inclination=1.0 / incl if incl else 0.0,
-                            wheel_radius_mm=1e3 * r0_m, roll=True, y_max_mm=y_max_mm)
+    pair = parse_contact(spec, wheel_radius_mm=1e3 * r0_m)
+    return pair.table(roll=True, y_max_mm=y_max_mm)
 
 
 def _smooth(arr: np.ndarray, half: int) -> np.ndarray:
