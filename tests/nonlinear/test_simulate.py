@@ -39,8 +39,9 @@ def test_perturbation_decays_or_grows_at_the_least_damped_eigenvalue(one_car, km
 
     The initial state is the real part of the mode's eigenvector (1 mm), so only that mode
     pair is excited. The rate is fitted through the maxima of the leading wheelset's lateral
-    displacement (sampled at 1 ms, refined by a parabola); measured agreement 2e-6 (250 km/h)
-    and 1e-8 (340 km/h) of the rate with rtol 1e-9: the tolerance, 1e-3 of the rate, leaves
+    displacement (sampled at 1 ms, refined by a parabola); measured agreement 3.4e-8
+    (250 km/h, -0.3647 1/s at 1.50 Hz) and 2.2e-8 (340 km/h, +0.4091 1/s at 1.82 Hz) of the
+    rate with rtol 1e-9: the tolerance, 1e-3 of the rate, leaves
     room for the solver and peak sampling, and is far below the 0.4 1/s change of the rate
     between the two speeds (a model that differed would miss it by far more).
     """
