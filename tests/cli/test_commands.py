@@ -163,7 +163,7 @@ def test_vertical_bad_input(capsys, args, needle):
 
 
 COMMANDS = ["stability", "modes", "sweep", "dropouts", "ride", "comfort", "curve",
-            "calibrate", "report"]
+            "simulate", "calibrate", "report"]
 
 
 def test_explicit_command_modules():
@@ -171,7 +171,7 @@ def test_explicit_command_modules():
 
     assert [m.__name__ for m in cli.COMMAND_MODULES] == [
         "articss.cli.lateral", "articss.cli.vertical", "articss.cli.comfort",
-        "articss.cli.curve", "articss.cli.calibrate",
+        "articss.cli.curve", "articss.cli.nonlinear", "articss.cli.calibrate",
         "articss.cli.report"]
     assert "{" + ",".join(COMMANDS) + "}" in cli.build_parser().format_usage()
 

@@ -1,5 +1,5 @@
 """Command line: ``articss stability | modes | sweep | dropouts | ride | comfort | curve
-| calibrate | report``.
+| simulate | calibrate | report``.
 
 Machine-readable output (``--json``) is a contract: keys are kept across versions, new keys
 may be added. Speeds on the command line are km/h. Bad input exits with status 2 and one line
@@ -20,7 +20,7 @@ import os
 import sys
 import warnings
 
-from . import calibrate, comfort, curve, lateral, report, vertical
+from . import calibrate, comfort, curve, lateral, nonlinear, report, vertical
 from .common import Parser, UsageError
 from .lateral import cmd_modes, cmd_stability, cmd_sweep
 
@@ -28,7 +28,7 @@ __all__ = ["main", "build_parser", "UsageError", "COMMAND_MODULES", "cmd_stabili
            "cmd_modes", "cmd_sweep"]
 
 #: The command modules, in the order of their subcommands in ``articss --help``.
-COMMAND_MODULES = (lateral, vertical, comfort, curve, calibrate, report)
+COMMAND_MODULES = (lateral, vertical, comfort, curve, nonlinear, calibrate, report)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -42,7 +42,8 @@ def build_parser() -> argparse.ArgumentParser:
     """
     from .. import __version__
 
-    parser = Parser(prog="articss", description="Linear dynamics of articulated trainsets. "
+    parser = Parser(prog="articss", description="Dynamics of articulated trainsets (linear models; "
+                    "nonlinear runs with simulate). "
                     "Speeds are km/h, parameters SI units. Exit status: 0 success, 1 an "
                     "analysis that failed (explained on stderr), 2 bad input.")
     parser.add_argument("--version", action="version", version=f"articss {__version__}")

@@ -10,7 +10,10 @@
 * :func:`track_excitation` (:mod:`~articss.nonlinear.track`): one track profile under every
   wheelset at its exact delay;
 * :func:`equilibrium` (:mod:`~articss.nonlinear.steady`): the steady state on tangent track or a
-  constant curve.
+  constant curve;
+* :func:`running_safety` (:mod:`~articss.nonlinear.safety`): Y/Q against Nadal, ΔQ/Q0, ΣY
+  against Prud'homme and EN 14363's stability criterion of a run, on the discrete and random
+  tracks of :func:`discrete_track` and :func:`random_track`.
 
 The numerical core is :class:`~articss.nonlinear.dynamics.ConsistDynamics`.
 """
@@ -19,13 +22,15 @@ from .dynamics import OUTPUT_GROUPS, ConsistDynamics
 from .elements import KINDS, Characteristic, characteristics
 from .model import NonlinearConsist, nonlinear_model, speed_at
 from .results import EVENTS, NonlinearResponse, RunEvent, SolverStats
+from .safety import AxleSafety, SafetyResult, running_safety, sliding_mean, sliding_rms
 from .simulate import METHODS, simulate
 from .steady import Equilibrium, equilibrium
-from .track import TrackExcitation, track_excitation
+from .track import TrackExcitation, discrete_track, random_track, track_excitation
 from .wheelrail import ContactRangeError, WheelLiftError, contact_table, nadal_limit
 
 __all__ = ["nonlinear_model", "NonlinearConsist", "simulate", "NonlinearResponse", "RunEvent",
            "SolverStats", "track_excitation", "TrackExcitation", "ConsistDynamics",
            "OUTPUT_GROUPS", "KINDS", "Characteristic", "characteristics", "METHODS", "EVENTS",
            "ContactRangeError", "WheelLiftError", "contact_table", "nadal_limit", "speed_at",
-           "equilibrium", "Equilibrium"]
+           "equilibrium", "Equilibrium", "running_safety", "SafetyResult", "AxleSafety",
+           "sliding_mean", "sliding_rms", "random_track", "discrete_track"]

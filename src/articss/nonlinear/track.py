@@ -24,7 +24,8 @@ from scipy.interpolate import CubicSpline
 from ..checks import positive_scalar
 from ..ride.track import DiscreteIrregularity
 
-__all__ = ["TrackExcitation", "track_excitation", "SIGNALS"]
+__all__ = ["TrackExcitation", "track_excitation", "random_track", "discrete_track", "SIGNALS",
+           "DISCRETE_INPUTS", "RANDOM_BAND_M"]
 
 #: The track signals, in the order of the nonlinear consist's inputs: alignment (m, +y left),
 #: cross-level (rad, left rail high: rail-height difference / 2a), gauge widening (m).
@@ -32,6 +33,16 @@ SIGNALS = ("y_track", "crosslevel", "gauge")
 
 # sample step (m) for a DiscreteIrregularity or a function of the position
 _SAMPLE_M = 0.01
+
+#: Discrete track inputs of :func:`discrete_track`.
+DISCRETE_INPUTS = ("kink", "cosine", "twist")
+
+#: Wavelength band of :func:`random_track` (m): EN 14363's D1 band of the lateral track
+#: quality (3-25 m) widened to 70 m (D2), where the random track's spectra are given.
+RANDOM_BAND_M = (3.0, 70.0)
+
+# random-track sample step (m): 12 samples per shortest wavelength of the band
+_RANDOM_DX_M = 0.25
 
 
 @dataclass(frozen=True, eq=False)
@@ -228,3 +239,126 @@ def track_excitation(model, *, alignment=None, crosslevel=None, gauge=None,
     dx = float(np.mean(np.diff(x)))
     return TrackExcitation(positions, float(x[0]), dx, coef,
                            tuple(k in samples for k in SIGNALS), float(start_m))
+
+
+def random_track(model, spectrum: str, length_m: float, *, seed=None,
+                 components=("alignment", "crosslevel"), band_m=RANDOM_BAND_M,
+                 fade_in_m: float = 20.0) -> TrackExcitation:
+    """A random track synthesised in space from a shipped spectrum, under every wheelset.
+
+    Each component is :func:`articss.ride.track.random_profile` of
+    :func:`articss.ride.track.track_spectrum` (random phases, the band's variance exactly),
+    sampled every 0.25 m; the cross-level's rail-height difference is turned into the angle
+    the consist takes (``crosslevel_per_height``). The components get independent streams of
+    one seed (``numpy.random.SeedSequence(seed).spawn``): the same seed gives the same track.
+
+    Parameters
+    ----------
+    model : NonlinearConsist or LateralModel
+        The consist (wheelset positions, the cross-level's ``2a``).
+    spectrum : str
+        A spectrum name of :data:`articss.ride.track.SPECTRUM_NAMES` with lateral components
+        (``"erri-low"``, ``"erri-high"``, ``"fra1"`` ... ``"fra6"``; ``"chinese"`` alignment
+        only).
+    length_m : float
+        Profile length (m): the leading wheelset's run plus the consist's length.
+    seed : int, optional
+        Random seed.
+    components : sequence of {"alignment", "crosslevel"}
+        The irregularities to synthesise.
+    band_m : (float, float)
+        Wavelength band (m), default :data:`RANDOM_BAND_M`.
+    fade_in_m : float
+        Raised-cosine fade-in at the start (m).
+
+    Returns
+    -------
+    TrackExcitation
+
+    Raises
+    ------
+    ValueError
+        Unknown spectrum or component, a component the spectrum does not give, a bad length or
+        band.
+
+    See Also
+    --------
+    discrete_track, track_excitation, articss.ride.track.random_profile
+    """
+    from ..ride.track import random_profile, track_spectrum
+
+    comps = tuple(components)
+    bad = [c for c in comps if c not in ("alignment", "crosslevel")]
+    if bad or not comps:
+        raise ValueError(f"components must be some of ('alignment', 'crosslevel'), got "
+                         f"{components!r}")
+    length = positive_scalar(length_m, "length_m (m)")
+    lo, hi = (float(b) for b in band_m)
+    if not (0 < lo < hi <= length):
+        raise ValueError(f"band_m must be 0 < min < max <= length ({length:g} m), got "
+                         f"{band_m!r}")
+    lat = getattr(model, "lateral", model)
+    streams = np.random.SeedSequence(seed).spawn(len(comps))
+    kw = {}
+    for comp, stream in zip(comps, streams, strict=True):
+        x, z = random_profile(track_spectrum(spectrum, comp), length, _RANDOM_DX_M,
+                              seed=np.random.default_rng(stream), wavelength_min=lo,
+                              wavelength_max=hi)
+        kw[comp] = (x, z * (lat.crosslevel_per_height if comp == "crosslevel" else 1.0))
+    return track_excitation(model, fade_in_m=fade_in_m, **kw)
+
+
+def discrete_track(model, kind: str, amplitude_m: float, length_m: float, *,
+                   start_m: float = 20.0) -> TrackExcitation:
+    """A discrete lateral track input under every wheelset.
+
+    * ``"kink"``: a triangular alignment error, rising linearly to ``amplitude_m`` over half
+      the length and back (three kinks of the rail, angles ``2h/L``, ``-4h/L``, ``2h/L``);
+    * ``"cosine"``: an alignment cosine ``h (1 - cos(2 pi xi/L))/2``
+      (:class:`articss.ride.track.DiscreteIrregularity` ``"cosine-bump"``);
+    * ``"twist"``: a cross-level twist, the rail-height difference (left high) rising
+      linearly to ``amplitude_m`` over half the length and back (twist ``2h/L``).
+
+    Parameters
+    ----------
+    model : NonlinearConsist or LateralModel
+        The consist.
+    kind : {"kink", "cosine", "twist"}
+        The input.
+    amplitude_m : float
+        Peak alignment (m, +y left) or rail-height difference (m).
+    length_m : float
+        Length of the input along the track (m), > 0.
+    start_m : float
+        Where it starts, from the leading wheelset's position at ``t = 0`` (m).
+
+    Returns
+    -------
+    TrackExcitation
+
+    Raises
+    ------
+    ValueError
+        Unknown kind, a non-finite amplitude, a length <= 0.
+
+    See Also
+    --------
+    random_track, track_excitation
+    """
+    if kind not in DISCRETE_INPUTS:
+        raise ValueError(f"discrete input must be one of {DISCRETE_INPUTS}, got {kind!r}")
+    h = float(amplitude_m)
+    if not math.isfinite(h):
+        raise ValueError(f"amplitude_m must be finite (m), got {amplitude_m!r}")
+    length = positive_scalar(length_m, "length_m (m)")
+    start = float(start_m)
+    if kind == "cosine":
+        return track_excitation(model, alignment=DiscreteIrregularity(
+            "cosine-bump", -h, length, start))
+    x = np.arange(start - 0.5, start + length + 0.5 + _SAMPLE_M, _SAMPLE_M)
+    xi = (x - start) / length
+    z = h * np.clip(1.0 - np.abs(2.0 * xi - 1.0), 0.0, None)
+    if kind == "kink":
+        return track_excitation(model, alignment=(x, z))
+    lat = getattr(model, "lateral", model)
+    return track_excitation(model, crosslevel=(x, lat.crosslevel_per_height * z))

@@ -11,7 +11,7 @@ import numpy as np
 
 from .figures import control_plot
 
-__all__ = ["plot_response", "default_signals"]
+__all__ = ["plot_response", "default_signals", "plot_safety", "plot_run_safety"]
 
 # axis labels of the units the nonlinear outputs carry
 _SCALE = {"m": (1e3, "mm"), "N": (1e-3, "kN"), "N m": (1e-3, "kN m"), "rad": (1e3, "mrad"),
@@ -104,3 +104,74 @@ def plot_response(response, signals=None, ax=None, **kwargs):
             f" at {ends[-1].time:.3f} s"
     axes[0].set_title(title, fontsize="medium")
     return control_plot(axes)
+
+
+def plot_safety(safety, ax=None):
+    """The 100 m sliding RMS of ΣY of every axle against half the Prud'homme limit.
+
+    Parameters
+    ----------
+    safety : articss.nonlinear.safety.SafetyResult
+        From :func:`articss.nonlinear.running_safety`.
+    ax : matplotlib Axes, optional
+        Axes to draw into.
+
+    Returns
+    -------
+    control.ControlPlot
+    """
+    from .figures import new_axes
+
+    a = new_axes(ax)
+    t = np.asarray(safety.time)
+    for axle, rms in zip(safety.axles, safety.sigma_y_rms, strict=True):
+        a.plot(t, 1e-3 * rms, lw=0.8, label=axle.wheelset)
+    lim = min(x.sigma_y_rms_limit for x in safety.axles)
+    a.axhline(1e-3 * lim, color="k", ls=":", lw=1,
+              label=f"(10 + P/3)/2 = {1e-3 * lim:.1f} kN")
+    a.set_xlabel("time [s]")
+    a.set_ylabel(f"ΣY RMS over {safety.window_m:g} m [kN]", fontsize="small")
+    verdict = {True: "stable", False: "NOT stable", None: "no verdict (window not full)"}
+    a.set_title(f"EN 14363 stability criterion: {verdict[safety.stable]}", fontsize="medium")
+    if len(safety.axles) <= 8:
+        a.legend(loc="best", fontsize="x-small")
+    a.grid(True, alpha=0.3)
+    return control_plot([a])
+
+
+def plot_run_safety(response, safety, signals=None, path=None):
+    """A run's signals (:func:`plot_response`) above its stability criterion
+    (:func:`plot_safety`), on one figure.
+
+    Parameters
+    ----------
+    response : NonlinearResponse
+        The run.
+    safety : articss.nonlinear.safety.SafetyResult
+        Its running safety.
+    signals : sequence of str, optional
+        As :func:`plot_response`.
+    path : str or path-like, optional
+        Write the figure there and close it (the command line's ``--plot``).
+
+    Returns
+    -------
+    control.ControlPlot
+        All axes, a column.
+    """
+    import matplotlib.pyplot as plt
+
+    names = list(signals) if signals is not None else default_signals(response)
+    _, axes = plt.subplots(len(names) + 1, 1, squeeze=False,
+                             figsize=(7, 1.9 * (len(names) + 1) + 0.6),
+                             constrained_layout=True)
+    axes = axes[:, 0]
+    for a in axes[1:]:
+        a.sharex(axes[0])
+    plot_response(response, signals=names, ax=axes[:-1])
+    plot_safety(safety, ax=axes[-1])
+    cp = control_plot(list(axes))
+    if path is not None:
+        cp.figure.savefig(path)
+        plt.close(cp.figure)
+    return cp
