@@ -10,7 +10,13 @@ agreement of the two runs' outputs (largest difference over the largest value, p
 kind). ``--quick`` checks the agreement only, on one car over 1 s, and exits 1 when it is
 worse than 1e-3.
 
+The ramp-down cases (``articss.nonlinear.ramp_down``: S1002/60E1/40, Kalker's linear law,
+100 to 70 km/h at 0.5 m/s² after 2 s, 1 and 10 cars) print the CPU time, the nonlinear
+critical speed found, and for one car the same ramp through ``ct.input_output_response``
+(speed as a function of time, no track) as the baseline; ``--ramp-only`` runs only them.
+
     python benchmarks/bench_nonlinear.py [--quick] [--duration 10] [--skip-baseline]
+                                         [--ramp-only]
 """
 
 from __future__ import annotations
@@ -115,10 +121,37 @@ def case(label, n_cars, contact, law, kmh, duration, rtol, do_baseline=True):
     return agree
 
 
+def ramp_case(n_cars, do_baseline):
+    """Ramp-down from 100 to 70 km/h at 0.5 m/s² (S1002/60E1/40, linear law)."""
+    from articss.nonlinear import ramp_down
+
+    model = nonlinear_model(articss.articulated(n_cars), "S1002/60E1/40", creep_law="linear")
+    with blas_limits():
+        cpu = time.process_time()
+        clock = time.perf_counter()
+        r = ramp_down(model, 100 / 3.6, 70 / 3.6, decel=0.5, hold_s=2.0)
+        wall, cpu = time.perf_counter() - clock, time.process_time() - cpu
+        base = None
+        if do_baseline:
+            x0 = model.centred_state()
+            x0[model.state_position(f"{model.core.wr.names[0]}.y")] = 0.005
+            t = np.arange(0.0, r.ramp.duration + 2.5e-3, 5e-3)
+            clock = time.perf_counter()
+            ct.input_output_response(model, t, 0.0, x0, params={"V": r.ramp},
+                                     solve_ivp_kwargs={"rtol": 1e-4, "atol": np.full(
+                                         model.nstates, 1e-7)})
+            base = time.perf_counter() - clock
+    label = f"ramp-down, {n_cars} car(s), {r.ramp.duration:.1f} s simulated"
+    speed = f"{r.speed * 3.6:.1f} km/h" if r.found else r.message
+    report(label, base, wall, f"nonlinear critical speed {speed}")
+    print(f"    CPU time {cpu:.2f} s (wall {wall:.2f} s)")
+
+
 def main(argv=None) -> int:
     p = parser(__doc__)
     p.add_argument("--duration", type=float, default=10.0, help="run length (s)")
     p.add_argument("--skip-baseline", action="store_true", help="articss only")
+    p.add_argument("--ramp-only", action="store_true", help="only the ramp-down cases")
     args = p.parse_args(argv)
     print(machine())
     rtol = 1e-4
@@ -130,6 +163,10 @@ def main(argv=None) -> int:
         print("agreement", "OK" if not bad else f"FAILED ({max(agree):.2e} > {TOLERANCE:g})")
         return 1 if bad else 0
     T, base = args.duration, not args.skip_baseline
+    if args.ramp_only:
+        ramp_case(1, base)
+        ramp_case(10, False)
+        return 0
     case("10 cars, constant conicity", 10, None, "linear", 300.0, T, rtol, base)
     case("1 car, constant conicity", 1, None, "linear", 300.0, T, rtol, base)
     case("10 cars, S1002/60E1/40, Polach", 10, "S1002/60E1/40", "polach", 160.0, T, rtol,
@@ -137,6 +174,8 @@ def main(argv=None) -> int:
     case("1 car, S1002/60E1/40, Polach", 1, "S1002/60E1/40", "polach", 160.0, T, rtol, base)
     case("10 cars, S1002/60E1/40, Polach, hunting", 10, "S1002/60E1/40", "polach", 300.0, T,
          rtol, False)
+    ramp_case(1, base)
+    ramp_case(10, False)
     return 0
 
 

@@ -163,7 +163,7 @@ def test_vertical_bad_input(capsys, args, needle):
 
 
 COMMANDS = ["stability", "modes", "sweep", "dropouts", "ride", "comfort", "curve",
-            "simulate", "calibrate", "report"]
+            "simulate", "bifurcation", "calibrate", "report"]
 
 
 def test_explicit_command_modules():

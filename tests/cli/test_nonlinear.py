@@ -70,3 +70,29 @@ def test_simulate_text_prints_values_with_limits(capsys):
 def test_simulate_bad_input(capsys, args, needle):
     rc, _, err = run(capsys, "simulate", "--speed-kmh", "100", "--cars", "1", *args)
     assert rc == 2 and needle in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_bifurcation_json_contract_and_a_ramp_that_does_not_end(capsys, tmp_path):
+    """A ramp from 100 to 90 km/h ends where the cycle still lives: no nonlinear critical
+    speed (null, with the reason), the branch of two stable points, the linear critical
+    speed of the table's linearisation (116.4 km/h), the figure."""
+    fig = tmp_path / "bif.png"
+    rc, out, err = run(capsys, "bifurcation", "--vmin", "90", "--vmax", "100", "--decel", "1",
+                       "--hold-s", "1", "--plot", str(fig), "--json")
+    assert rc == 0, err
+    obj = json.loads(out)
+    assert {"linear_critical_speed_kmh", "nonlinear_critical_speed_kmh", "branch"} <= set(obj)
+    assert obj["linear_critical_speed_kmh"] == pytest.approx(116.4, abs=0.1)
+    assert obj["nonlinear_critical_speed_kmh"] is None
+    assert "did not die" in obj["ramp"]["message"]
+    assert any("extend the grid" in n for n in obj["notes"])
+    assert [p["speed_kmh"] for p in obj["branch"]] == pytest.approx([100.0, 90.0])
+    assert all(p["stable"] is True and {"amplitude_mm", "frequency_hz"} <= set(p)
+               for p in obj["branch"])
+    assert obj["consist"].startswith("Model II, 1 articulated car") and fig.exists()
+
+
+def test_bifurcation_bad_input(capsys):
+    rc, _, err = run(capsys, "bifurcation", "--vmin", "120", "--vmax", "100")
+    assert rc == 2 and "--vmin" in err and len(err.strip().splitlines()) == 1

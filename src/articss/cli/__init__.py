@@ -1,5 +1,5 @@
 """Command line: ``articss stability | modes | sweep | dropouts | ride | comfort | curve
-| simulate | calibrate | report``.
+| simulate | bifurcation | calibrate | report``.
 
 Machine-readable output (``--json``) is a contract: keys are kept across versions, new keys
 may be added. Speeds on the command line are km/h. Bad input exits with status 2 and one line

@@ -1,4 +1,5 @@
-"""Nonlinear time-domain commands of the CLI: ``articss simulate`` (:mod:`articss.nonlinear`).
+"""Nonlinear time-domain commands of the CLI: ``articss simulate`` and ``articss bifurcation``
+(:mod:`articss.nonlinear`).
 
 ``articss simulate --speed-kmh 300 --duration-s 10 --track erri-low --contact S1002/60E1/40
 --json``: a run of the nonlinear consist on random track (or a discrete input, or perfect
@@ -6,13 +7,19 @@ track from a displaced leading wheelset), judged by :func:`articss.nonlinear.run
 JSON keys are a contract: ``max_y_mm``, ``y_over_q_max``, ``delta_q_over_q_max``,
 ``sigma_y_max_kn``, ``sigma_y_limit_kn``, ``sigma_y_rms_100m_max_kn``, ``stable``, ``events``;
 the limits beside them, flags, per-axle detail, the run's statistics and notes are added.
+
+``articss bifurcation --contact S1002/60E1/40 --json``: the linear critical speed of the
+linearised consist, the ramp-down nonlinear critical speed and the stable limit-cycle branch
+by long runs; keys ``linear_critical_speed_kmh``, ``nonlinear_critical_speed_kmh``, ``branch``
+(``speed_kmh``, ``amplitude_mm``, ``frequency_hz``, ``stable``) are a contract. One car by
+default (a 10-car ramp-down costs about ten times more: ``--cars``).
 """
 
 from __future__ import annotations
 
 from .common import UsageError, add_common_options, emit, float_arg, int_arg, speed_arg
 
-__all__ = ["register", "cmd_simulate", "LATERAL_TRACKS"]
+__all__ = ["register", "cmd_simulate", "cmd_bifurcation", "LATERAL_TRACKS"]
 
 #: Track classes with lateral spectra (``--track``); ``none``: perfect track.
 LATERAL_TRACKS = ("erri-low", "erri-high", "fra1", "fra2", "fra3", "fra4", "fra5", "fra6",
@@ -135,8 +142,100 @@ def cmd_simulate(args) -> None:
     emit(args, obj, "\n".join(lines))
 
 
+def cmd_bifurcation(args) -> None:
+    """``articss bifurcation``: linear and nonlinear critical speeds, the stable branch.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments of the ``bifurcation`` subcommand.
+    """
+    import numpy as np
+
+    from ..checks import KMH
+    from ..nonlinear import bifurcation
+
+    if args.vmin >= args.vmax:
+        raise UsageError(f"--vmin ({args.vmin:g} km/h) must be below --vmax ({args.vmax:g} "
+                         "km/h)")
+    n = int(round((args.vmax - args.vmin) / args.step_kmh))
+    if n < 1 or n > 200:
+        raise UsageError(f"--step-kmh {args.step_kmh:g} gives {n + 1} speeds between --vmin "
+                         "and --vmax: need 2..201")
+    speeds = np.linspace(args.vmin, args.vmax, n + 1) * KMH
+    model = model_from_args(args)
+    res = bifurcation(model, speeds, decel=args.decel, hold_s=args.hold_s,
+                      threshold_m=1e-3 * args.threshold_mm)
+    obj = res.to_dict()
+    obj.update({"contact": args.contact, "creep_law": model.core.wr.law,
+                "consist": model.lateral.consist.describe()})
+    lin = res.linear
+    lines = [f"bifurcation, {model.lateral.consist.describe()}, contact "
+             f"{args.contact or 'constant conicity'}, {model.core.wr.law} creep",
+             "linear critical speed (linearisation at the centred state): " +
+             (f"{lin.speed / KMH:.1f} km/h, {lin.frequency:.2f} Hz" if lin.found else
+              "none in the searched range"),
+             "nonlinear critical speed (ramp-down, "
+             f"{args.decel:g} m/s^2 from {args.vmax:g} km/h): " +
+             (f"{res.ramp.speed / KMH:.1f} km/h" if res.ramp.found else
+              f"NOT FOUND ({res.ramp.message})"),
+             f"{'speed km/h':>10} {'amplitude mm':>12} {'freq Hz':>8}  cycle"]
+    for p in res.branch:
+        amp = "-" if p.amplitude != p.amplitude else f"{1e3 * p.amplitude:.3f}"
+        fr = "-" if p.frequency != p.frequency else f"{p.frequency:.2f}"
+        lines.append(f"{p.speed / KMH:10.1f} {amp:>12} {fr:>8}  "
+                     f"{'stable' if p.alive else 'decays (' + p.status + ')'}")
+    low = res.lowest_branch_speed
+    sub = {True: "subcritical (cycles below the linear critical speed)",
+           False: "no cycle below the linear critical speed", None: "no verdict"}
+    lines.append(f"lowest branch speed: {low / KMH:.1f} km/h; " if low == low else
+                 "no limit cycle on the grid; ")
+    lines[-1] += sub[res.subcritical]
+    lines.append("  amplitude: largest |y_rel| of the leading wheelset; stable branch only "
+                 "(long runs), the unstable branch is not computed")
+    lines += [f"note: {n}" for n in res.notes]
+    if args.plot:
+        from ..plotting.nonlinear import save_bifurcation
+
+        save_bifurcation(res, args.plot)
+        lines.append(f"figure written to {args.plot}")
+        obj["figure"] = args.plot
+    emit(args, obj, "\n".join(lines))
+
+
+def _register_bifurcation(subparsers) -> None:
+    from ..contact.creep import LAWS
+
+    p = subparsers.add_parser("bifurcation", help="nonlinear critical speed by ramp-down and "
+                              "the stable limit-cycle branch against speed")
+    add_common_options(p)
+    p.set_defaults(cars=1)
+    p.add_argument("--contact", default="S1002/60E1/40", metavar="PAIR",
+                   help="contact table (a wheel/rail/inclination pair): the constant-conicity "
+                   "consist has no limit cycle")
+    p.add_argument("--creep-law", choices=LAWS, default="linear",
+                   help="creep-force law (Kalker's linear law on the table by default: the "
+                   "cheapest; the table's geometry makes the cycles)")
+    p.add_argument("--mu", type=_mu, default=0.3, help="friction coefficient, in (0, 1]")
+    p.add_argument("--vmin", type=speed_arg, default=70.0, metavar="KMH",
+                   help="lowest speed of the branch and end of the ramp, km/h")
+    p.add_argument("--vmax", type=speed_arg, default=130.0, metavar="KMH",
+                   help="highest speed of the branch and start of the ramp, km/h (above the "
+                   "linear critical speed)")
+    p.add_argument("--step-kmh", type=float_arg(0.0, 500.0, lo_open=True, unit="km/h"),
+                   default=10.0, metavar="KMH", help="speed step of the branch, km/h")
+    p.add_argument("--decel", type=float_arg(0.0, 10.0, lo_open=True, unit="m/s^2"),
+                   default=0.5, help="ramp-down deceleration, m/s^2")
+    p.add_argument("--hold-s", type=float_arg(0.0, 60.0, unit="s"), default=3.0,
+                   help="time at --vmax before the ramp, s")
+    p.add_argument("--threshold-mm", type=float_arg(0.0, 10.0, lo_open=True, unit="mm"),
+                   default=0.1, help="amplitude below which there is no limit cycle, mm")
+    p.add_argument("--plot", metavar="FILE", help="write the bifurcation figure")
+    p.set_defaults(func=cmd_bifurcation)
+
+
 def register(subparsers) -> None:
-    """Add the ``simulate`` subcommand.
+    """Add the ``simulate`` and ``bifurcation`` subcommands.
 
     Parameters
     ----------
@@ -175,3 +274,4 @@ def register(subparsers) -> None:
     p.add_argument("--mu", type=_mu, default=0.3, help="friction coefficient, in (0, 1]")
     p.add_argument("--plot", metavar="FILE", help="write the run's figure (png, pdf, svg)")
     p.set_defaults(func=cmd_simulate)
+    _register_bifurcation(subparsers)

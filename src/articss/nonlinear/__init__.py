@@ -13,11 +13,24 @@
   constant curve;
 * :func:`running_safety` (:mod:`~articss.nonlinear.safety`): Y/Q against Nadal, ΔQ/Q0, ΣY
   against Prud'homme and EN 14363's stability criterion of a run, on the discrete and random
-  tracks of :func:`discrete_track` and :func:`random_track`.
+  tracks of :func:`discrete_track` and :func:`random_track`;
+* :func:`bifurcation` (:mod:`~articss.nonlinear.bifurcation`): the linear critical speed of the
+  linearisation, the ramp-down nonlinear critical speed and the stable limit-cycle branch.
 
 The numerical core is :class:`~articss.nonlinear.dynamics.ConsistDynamics`.
 """
 
+from .bifurcation import (
+    BifurcationResult,
+    BranchPoint,
+    LinearCritical,
+    RampDown,
+    SpeedRamp,
+    bifurcation,
+    limit_cycle_branch,
+    linear_critical_speed,
+    ramp_down,
+)
 from .dynamics import OUTPUT_GROUPS, ConsistDynamics
 from .elements import KINDS, Characteristic, characteristics
 from .model import NonlinearConsist, nonlinear_model, speed_at
@@ -33,4 +46,6 @@ __all__ = ["nonlinear_model", "NonlinearConsist", "simulate", "NonlinearResponse
            "OUTPUT_GROUPS", "KINDS", "Characteristic", "characteristics", "METHODS", "EVENTS",
            "ContactRangeError", "WheelLiftError", "contact_table", "nadal_limit", "speed_at",
            "equilibrium", "Equilibrium", "running_safety", "SafetyResult", "AxleSafety",
-           "sliding_mean", "sliding_rms", "random_track", "discrete_track"]
+           "sliding_mean", "sliding_rms", "random_track", "discrete_track", "bifurcation",
+           "BifurcationResult", "BranchPoint", "LinearCritical", "RampDown", "SpeedRamp",
+           "limit_cycle_branch", "linear_critical_speed", "ramp_down"]

@@ -11,7 +11,8 @@ import numpy as np
 
 from .figures import control_plot
 
-__all__ = ["plot_response", "default_signals", "plot_safety", "plot_run_safety"]
+__all__ = ["plot_response", "default_signals", "plot_safety", "plot_run_safety",
+           "plot_bifurcation", "save_bifurcation"]
 
 # axis labels of the units the nonlinear outputs carry
 _SCALE = {"m": (1e3, "mm"), "N": (1e-3, "kN"), "N m": (1e-3, "kN m"), "rad": (1e3, "mrad"),
@@ -175,3 +176,64 @@ def plot_run_safety(response, safety, signals=None, path=None):
         cp.figure.savefig(path)
         plt.close(cp.figure)
     return cp
+
+
+def plot_bifurcation(result, ax=None):
+    """Limit-cycle amplitude against speed: the stable branch, the ramp-down's envelope, the
+    linear and nonlinear critical speeds.
+
+    Parameters
+    ----------
+    result : articss.nonlinear.bifurcation.BifurcationResult
+        From :func:`articss.nonlinear.bifurcation`.
+    ax : matplotlib Axes, optional
+        Axes to draw into.
+
+    Returns
+    -------
+    control.ControlPlot
+    """
+    from .figures import new_axes
+
+    a = new_axes(ax)
+    kmh = 3.6
+    ramp = result.ramp
+    if ramp.envelope.size:
+        a.plot(kmh * ramp.speed_profile, 1e3 * ramp.envelope, color="0.6", lw=0.8,
+               label=f"ramp-down envelope ({ramp.ramp.decel:g} m/s²)")
+    alive = [p for p in result.branch if p.alive]
+    if alive:
+        a.plot([kmh * p.speed for p in alive], [1e3 * p.amplitude for p in alive], "o-",
+               color="C0", label="stable limit cycle (long runs)")
+    dead = [p for p in result.branch if not p.alive and np.isfinite(p.amplitude)]
+    if dead:
+        a.plot([kmh * p.speed for p in dead], [1e3 * p.amplitude for p in dead], "x",
+               color="C3", label="cycle decays")
+    if result.linear.found:
+        a.axvline(kmh * result.linear.speed, color="k", ls="--", lw=1,
+                  label=f"linear critical {kmh * result.linear.speed:.1f} km/h")
+    if ramp.found:
+        a.axvline(kmh * ramp.speed, color="C1", ls=":", lw=1.2,
+                  label=f"nonlinear critical (ramp) {kmh * ramp.speed:.1f} km/h")
+    a.set_xlabel("speed [km/h]")
+    a.set_ylabel("leading wheelset amplitude [mm]")
+    a.set_title("Limit cycles (unstable branch not computed)", fontsize="medium")
+    a.legend(loc="best", fontsize="small")
+    a.grid(True, alpha=0.3)
+    return control_plot([a])
+
+
+def save_bifurcation(result, path) -> None:
+    """Draw :func:`plot_bifurcation` on a new figure, write it to ``path`` and close it.
+
+    Parameters
+    ----------
+    result : articss.nonlinear.bifurcation.BifurcationResult
+    path : str or path-like
+        File (png, pdf, svg).
+    """
+    import matplotlib.pyplot as plt
+
+    cp = plot_bifurcation(result)
+    cp.figure.savefig(path)
+    plt.close(cp.figure)
