@@ -135,6 +135,8 @@ KWARG_CALLS = {
     "articss.nonlinear.results.NonlinearResponse.plot": lambda: _run().plot(no_such_option=1),
     "articss.plotting.nonlinear.plot_response": lambda: articss.plotting.nonlinear.plot_response(
         _run(), no_such_option=1),
+    "articss.nonlinear.batch.batch_grid": lambda: articss.nonlinear.batch_grid(
+        [50.0], no_such_option=1),
     "articss.stability.sensitivity.critical_speed_derivative":
         lambda: articss.stability.critical_speed_derivative(
             articss.articulated(1), "conicity", no_such_option=1),

@@ -15,11 +15,14 @@
   against Prud'homme and EN 14363's stability criterion of a run, on the discrete and random
   tracks of :func:`discrete_track` and :func:`random_track`;
 * :func:`bifurcation` (:mod:`~articss.nonlinear.bifurcation`): the linear critical speed of the
-  linearisation, the ramp-down nonlinear critical speed and the stable limit-cycle branch.
+  linearisation, the ramp-down nonlinear critical speed and the stable limit-cycle branch;
+* :func:`run_batch` (:mod:`~articss.nonlinear.batch`): many runs (parameter sets, seeds,
+  speeds) through :func:`articss.parallel.run`.
 
 The numerical core is :class:`~articss.nonlinear.dynamics.ConsistDynamics`.
 """
 
+from .batch import BatchRow, RunSpec, batch_grid, run_batch, run_one
 from .bifurcation import (
     BifurcationResult,
     BranchPoint,
@@ -48,4 +51,5 @@ __all__ = ["nonlinear_model", "NonlinearConsist", "simulate", "NonlinearResponse
            "equilibrium", "Equilibrium", "running_safety", "SafetyResult", "AxleSafety",
            "sliding_mean", "sliding_rms", "random_track", "discrete_track", "bifurcation",
            "BifurcationResult", "BranchPoint", "LinearCritical", "RampDown", "SpeedRamp",
-           "limit_cycle_branch", "linear_critical_speed", "ramp_down"]
+           "limit_cycle_branch", "linear_critical_speed", "ramp_down", "RunSpec", "BatchRow",
+           "run_batch", "run_one", "batch_grid"]
