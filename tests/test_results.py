@@ -291,6 +291,36 @@ def results():
         "articss.nonlinear.results.RunEvent": run.events[-1],
         "articss.nonlinear.results.SolverStats": run.stats,
     })
+    from articss.nonlinear import (
+        BifurcationResult,
+        BranchPoint,
+        PeriodicOrbit,
+        RunSpec,
+        linear_critical_speed,
+        ramp_down,
+        run_one,
+        running_safety,
+    )
+
+    nl = nonlinear_model(articss.articulated(1))
+    safety = running_safety(simulate(nl, 2.0, V=60.0, x0={"truck1_ws1_y": 1e-3}), nl)
+    lin = linear_critical_speed(nl, vmin=70.0, vmax=90.0, n=3)
+    ramp = ramp_down(nl, 30.0, 29.0, decel=1.0, hold_s=0.2, perturb_m=1e-5)  # no hunting
+    point = BranchPoint(30.0, 5e-4, 4.5, True, True, 0.01, "completed")
+    out.update({
+        "articss.nonlinear.safety.SafetyResult": safety,
+        "articss.nonlinear.safety.AxleSafety": safety.axles[0],
+        "articss.nonlinear.batch.BatchRow": run_one(RunSpec(speed=60.0, duration=0.2,
+                                                            track=None)),
+        "articss.nonlinear.bifurcation.LinearCritical": lin,
+        "articss.nonlinear.bifurcation.BranchPoint": point,
+        "articss.nonlinear.bifurcation.RampDown": ramp,
+        "articss.nonlinear.bifurcation.BifurcationResult": BifurcationResult(
+            lin, ramp, (point,), ("a note",)),
+        "articss.nonlinear.shooting.PeriodicOrbit": PeriodicOrbit(
+            30.0, 0.22, np.zeros(3), 0.01, 5e-4, np.array([0.9 + 0.1j]), 1.0 + 0j, True, 3,
+            1e-8),
+    })
     return out
 
 

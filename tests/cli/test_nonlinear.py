@@ -79,7 +79,7 @@ def test_bifurcation_json_contract_and_a_ramp_that_does_not_end(capsys, tmp_path
     speed of the table's linearisation (116.4 km/h), the figure."""
     fig = tmp_path / "bif.png"
     rc, out, err = run(capsys, "bifurcation", "--vmin", "90", "--vmax", "100", "--decel", "1",
-                       "--hold-s", "1", "--plot", str(fig), "--json")
+                       "--hold-s", "1", "--shooting", "1", "--plot", str(fig), "--json")
     assert rc == 0, err
     obj = json.loads(out)
     assert {"linear_critical_speed_kmh", "nonlinear_critical_speed_kmh", "branch"} <= set(obj)
@@ -91,6 +91,13 @@ def test_bifurcation_json_contract_and_a_ramp_that_does_not_end(capsys, tmp_path
     assert all(p["stable"] is True and {"amplitude_mm", "frequency_hz"} <= set(p)
                for p in obj["branch"])
     assert obj["consist"].startswith("Model II, 1 articulated car") and fig.exists()
+    # shooting from the 90 km/h cycle: that orbit and one continued, with their multipliers
+    shot = obj["shooting_branch"]
+    assert len(shot) == 2 and all(o["converged"] for o in shot)
+    assert shot[0]["speed_kmh"] == pytest.approx(90.0, abs=0.5)
+    assert shot[0]["amplitude_mm"] == pytest.approx(obj["branch"][1]["amplitude_mm"], rel=0.02)
+    assert {"stable", "largest_multiplier", "trivial_multiplier_error"} <= set(shot[0])
+    assert obj["fold_speed_kmh"] <= 90.5 and obj["unstable_branch"].startswith("by shooting")
 
 
 def test_bifurcation_bad_input(capsys):

@@ -9,10 +9,12 @@ JSON keys are a contract: ``max_y_mm``, ``y_over_q_max``, ``delta_q_over_q_max``
 the limits beside them, flags, per-axle detail, the run's statistics and notes are added.
 
 ``articss bifurcation --contact S1002/60E1/40 --json``: the linear critical speed of the
-linearised consist, the ramp-down nonlinear critical speed and the stable limit-cycle branch
-by long runs; keys ``linear_critical_speed_kmh``, ``nonlinear_critical_speed_kmh``, ``branch``
-(``speed_kmh``, ``amplitude_mm``, ``frequency_hz``, ``stable``) are a contract. One car by
-default (a 10-car ramp-down costs about ten times more: ``--cars``).
+linearised consist, the ramp-down nonlinear critical speed, the stable limit-cycle branch
+by long runs and both branches by shooting (``--shooting N``); keys
+``linear_critical_speed_kmh``, ``nonlinear_critical_speed_kmh``, ``branch`` (``speed_kmh``,
+``amplitude_mm``, ``frequency_hz``, ``stable``) are a contract. One car by default: a 10-car
+ramp-down costs 1.2 times the one-car one (measured), but a shooting step integrates one
+column per state (ten times as many) of a ten times larger system (``--cars``).
 """
 
 from __future__ import annotations
@@ -165,7 +167,7 @@ def cmd_bifurcation(args) -> None:
     speeds = np.linspace(args.vmin, args.vmax, n + 1) * KMH
     model = model_from_args(args)
     res = bifurcation(model, speeds, decel=args.decel, hold_s=args.hold_s,
-                      threshold_m=1e-3 * args.threshold_mm)
+                      threshold_m=1e-3 * args.threshold_mm, shooting_points=args.shooting)
     obj = res.to_dict()
     obj.update({"contact": args.contact, "creep_law": model.core.wr.law,
                 "consist": model.lateral.consist.describe()})
@@ -191,8 +193,19 @@ def cmd_bifurcation(args) -> None:
     lines.append(f"lowest branch speed: {low / KMH:.1f} km/h; " if low == low else
                  "no limit cycle on the grid; ")
     lines[-1] += sub[res.subcritical]
-    lines.append("  amplitude: largest |y_rel| of the leading wheelset; stable branch only "
-                 "(long runs), the unstable branch is not computed")
+    if res.orbits:
+        lines.append(f"shooting (Newton on the period map, Floquet multipliers): fold at "
+                     f"{res.fold_speed / KMH:.1f} km/h" if res.fold_speed == res.fold_speed
+                     else "shooting: no converged orbit")
+        lines.append(f"{'speed km/h':>10} {'amplitude mm':>12} {'freq Hz':>8} {'|mu|max':>8} "
+                     f"{'accuracy':>8}  cycle")
+        for o in res.orbits:
+            verdict = {True: "stable", False: "UNSTABLE", None: "undecided"}[o.stable]
+            lines.append(f"{o.speed / KMH:10.1f} {1e3 * o.amplitude:12.3f} {o.frequency:8.2f} "
+                         f"{np.max(np.abs(o.multipliers)):8.3f} {o.accuracy:8.1e}  "
+                         f"{verdict if o.converged else 'not converged'}")
+    lines.append("  amplitude: largest |y_rel| of the leading wheelset; long runs find the "
+                 "stable branch, shooting both (accuracy: |trivial multiplier - 1|)")
     lines += [f"note: {n}" for n in res.notes]
     if args.plot:
         from ..plotting.nonlinear import save_bifurcation
@@ -230,6 +243,9 @@ def _register_bifurcation(subparsers) -> None:
                    help="time at --vmax before the ramp, s")
     p.add_argument("--threshold-mm", type=float_arg(0.0, 10.0, lo_open=True, unit="mm"),
                    default=0.1, help="amplitude below which there is no limit cycle, mm")
+    p.add_argument("--shooting", type=int_arg(0, 100), default=8, metavar="N",
+                   help="orbits by shooting through the fold onto the unstable branch (about "
+                   "7 s of CPU each for one car; 0: none)")
     p.add_argument("--plot", metavar="FILE", help="write the bifurcation figure")
     p.set_defaults(func=cmd_bifurcation)
 

@@ -39,6 +39,7 @@ from .elements import KINDS, Characteristic, characteristics
 from .model import NonlinearConsist, nonlinear_model, speed_at
 from .results import EVENTS, NonlinearResponse, RunEvent, SolverStats
 from .safety import AxleSafety, SafetyResult, running_safety, sliding_mean, sliding_rms
+from .shooting import PeriodicOrbit, periodic_orbit, shooting_branch
 from .simulate import METHODS, simulate
 from .steady import Equilibrium, equilibrium
 from .track import TrackExcitation, discrete_track, random_track, track_excitation
@@ -52,4 +53,5 @@ __all__ = ["nonlinear_model", "NonlinearConsist", "simulate", "NonlinearResponse
            "sliding_mean", "sliding_rms", "random_track", "discrete_track", "bifurcation",
            "BifurcationResult", "BranchPoint", "LinearCritical", "RampDown", "SpeedRamp",
            "limit_cycle_branch", "linear_critical_speed", "ramp_down", "RunSpec", "BatchRow",
-           "run_batch", "run_one", "batch_grid"]
+           "run_batch", "run_one", "batch_grid", "PeriodicOrbit", "periodic_orbit",
+           "shooting_branch"]

@@ -13,9 +13,11 @@
   last measuring window once the amplitude no longer changes; a point whose amplitude decays
   below the threshold ends the branch. **Only attracting cycles are found this way**: the
   unstable branch of a subcritical bifurcation (the saddle cycles between the stable cycle and
-  the centred state) needs shooting or collocation with continuation, which is not done.
+  the centred state) comes from shooting (:mod:`articss.nonlinear.shooting`).
 * :func:`bifurcation`: all three and the verdict (subcritical when the cycle persists below
-  the linear critical speed).
+  the linear critical speed), and optionally both branches by shooting
+  (:func:`articss.nonlinear.shooting.shooting_branch`: Newton on the period map, Floquet
+  multipliers, continued in the amplitude through the fold onto the unstable branch).
 """
 
 from __future__ import annotations
@@ -433,12 +435,22 @@ class BifurcationResult:
     ramp : RampDown
     branch : tuple of BranchPoint
     notes : tuple of str
+    orbits : tuple of PeriodicOrbit
+        Cycles by shooting (stable and unstable), empty when not asked for.
     """
 
     linear: LinearCritical
     ramp: RampDown
     branch: tuple
     notes: tuple
+    orbits: tuple = ()
+
+    @property
+    def fold_speed(self) -> float:
+        """Lowest speed of the converged shooting orbits (m/s): the fold to the orbits'
+        resolution; NaN without orbits."""
+        v = [o.speed for o in self.orbits if o.converged]
+        return min(v) if v else math.nan
 
     def plot(self, ax=None):
         """Amplitude against speed (:func:`articss.plotting.nonlinear.plot_bifurcation`).
@@ -487,7 +499,11 @@ class BifurcationResult:
                "branch": [p.to_dict() for p in self.branch],
                "lowest_branch_speed_kmh": low / KMH if math.isfinite(low) else None,
                "subcritical": self.subcritical,
-               "unstable_branch": "not computed (long runs find attracting cycles only)",
+               "unstable_branch": ("by shooting: see shooting_branch" if self.orbits else
+                                   "not computed (long runs find attracting cycles only)"),
+               "shooting_branch": [o.to_dict() for o in self.orbits],
+               "fold_speed_kmh": (self.fold_speed / KMH if math.isfinite(self.fold_speed)
+                                  else None),
                "ramp": self.ramp.to_dict(), "linear": self.linear.to_dict(),
                "notes": list(self.notes)}
         return result_dict(out, list(out))
@@ -496,7 +512,7 @@ class BifurcationResult:
 def bifurcation(model, speeds, *, v_start: float | None = None, v_end: float | None = None,
                 decel: float = 1.0, hold_s: float = 3.0, settle_s: float = 3.0,
                 measure_s: float = 2.0, threshold_m: float = AMPLITUDE_THRESHOLD_M,
-                vmax_linear: float = 160.0) -> BifurcationResult:
+                vmax_linear: float = 160.0, shooting_points: int = 0) -> BifurcationResult:
     """Linear critical speed, ramp-down nonlinear critical speed and the stable branch.
 
     Parameters
@@ -515,6 +531,10 @@ def bifurcation(model, speeds, *, v_start: float | None = None, v_end: float | N
         Amplitude below which there is no cycle (m), both methods.
     vmax_linear : float
         Highest speed of the linear search (m/s).
+    shooting_points : int
+        Orbits by shooting (0: none), from the cycle at the lowest speed of the long-run
+        branch, continued in amplitude through the fold
+        (:func:`articss.nonlinear.shooting.shooting_branch`).
 
     Returns
     -------
@@ -532,14 +552,30 @@ def bifurcation(model, speeds, *, v_start: float | None = None, v_end: float | N
                                 threshold_m=threshold_m)
     notes = list(model.notes)
     notes.append(f"branch: attracting limit cycles by long runs ({settle_s:g} s + "
-                 f"{measure_s:g} s per speed, continued from the highest speed down); the "
-                 "unstable branch is not computed")
+                 f"{measure_s:g} s per speed, continued from the highest speed down)")
     if branch and branch[-1].alive:
         notes.append(f"the cycle lives down to the lowest speed of the grid "
                      f"({grid[0] / KMH:.0f} km/h): extend the grid")
     if not ramp.found:
         notes.append(f"ramp-down: {ramp.message}")
-    return BifurcationResult(lin, ramp, branch, tuple(notes))
+    orbits = ()
+    alive = [p.speed for p in branch if p.alive]
+    if shooting_points and alive:
+        from .shooting import shooting_branch
+
+        orbits = shooting_branch(model, min(alive), int(shooting_points))
+        if not orbits[-1].converged:
+            notes.append(f"shooting: Newton did not converge at the crossing rate "
+                         f"{orbits[-1].rate:.3g} m/s; the branch stops there")
+        undecided = sum(o.stable is None for o in orbits if o.converged)
+        if undecided:
+            notes.append(f"shooting: {undecided} orbit(s) with a multiplier within the "
+                         "monodromy's accuracy of the unit circle: stability undecided")
+    elif shooting_points:
+        notes.append("shooting: no stable cycle on the grid to start from")
+    else:
+        notes.append("the unstable branch is not computed (give shooting points)")
+    return BifurcationResult(lin, ramp, branch, tuple(notes), tuple(orbits))
 
 
 def _check_model(model) -> None:

@@ -209,6 +209,17 @@ def plot_bifurcation(result, ax=None):
     if dead:
         a.plot([kmh * p.speed for p in dead], [1e3 * p.amplitude for p in dead], "x",
                color="C3", label="cycle decays")
+    orbits = [o for o in result.orbits if o.converged]
+    if orbits:
+        a.plot([kmh * o.speed for o in orbits], [1e3 * o.amplitude for o in orbits], "-",
+               color="C2", lw=0.8)
+        for flag, style, name in ((True, "s", "stable"), (False, "D", "unstable"),
+                                  (None, "^", "undecided")):
+            pts = [o for o in orbits if o.stable is flag]
+            if pts:
+                a.plot([kmh * o.speed for o in pts], [1e3 * o.amplitude for o in pts], style,
+                       color="C2", mfc="C2" if flag else "none",
+                       label=f"shooting, {name} (Floquet)")
     if result.linear.found:
         a.axvline(kmh * result.linear.speed, color="k", ls="--", lw=1,
                   label=f"linear critical {kmh * result.linear.speed:.1f} km/h")
@@ -217,7 +228,8 @@ def plot_bifurcation(result, ax=None):
                   label=f"nonlinear critical (ramp) {kmh * ramp.speed:.1f} km/h")
     a.set_xlabel("speed [km/h]")
     a.set_ylabel("leading wheelset amplitude [mm]")
-    a.set_title("Limit cycles (unstable branch not computed)", fontsize="medium")
+    a.set_title("Limit cycles" + ("" if orbits else " (unstable branch not computed)"),
+                fontsize="medium")
     a.legend(loc="best", fontsize="small")
     a.grid(True, alpha=0.3)
     return control_plot([a])
