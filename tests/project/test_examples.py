@@ -22,6 +22,9 @@ CASES = {
                                     "arrangements (critical speed"],
                                    ["curving.png", "curving_sweep.png", "curving_tradeoff.png",
                                     "arrangements.png"]),
+    "nonlinear_yaw_control.py": (["passive: amplitude", "table LQR",
+                                  "ct.interconnect + input_output_response"],
+                                 ["nonlinear_yaw_control.png"]),
 }
 
 
