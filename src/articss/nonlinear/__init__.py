@@ -1,4 +1,4 @@
-"""The nonlinear time-domain consist (issue 24, items 1-3): ``docs/nonlinear.md``.
+"""The nonlinear time-domain consist and its analyses (issue 24): ``docs/nonlinear.md``.
 
 * :func:`nonlinear_model` (:mod:`~articss.nonlinear.model`): the consist as a
   ``control.NonlinearIOSystem`` built from the lateral model's own elements, with the contact
