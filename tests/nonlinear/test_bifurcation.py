@@ -79,6 +79,10 @@ def test_ramp_down_without_hunting_says_so():
     r = ramp_down(nl, 60 * KMH, 58 * KMH, decel=1.0, hold_s=1.0, perturb_m=2e-5)
     assert not r.found and math.isnan(r.speed) and "no hunting at the start" in r.message
     assert r.to_dict()["speed_kmh"] is None
+    # a closed loop: zero torques give the same run (the actuator path of simulate)
+    z = ramp_down(nl, 60 * KMH, 58 * KMH, decel=1.0, hold_s=1.0, perturb_m=2e-5,
+                  actuators=lambda t, x: np.zeros(2))
+    assert np.allclose(z.envelope, r.envelope, rtol=1e-9, atol=1e-15)
 
 
 def test_bad_inputs():

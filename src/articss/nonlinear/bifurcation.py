@@ -365,7 +365,8 @@ class RampDown:
 
 def ramp_down(model, v_start: float, v_end: float, *, decel: float = 1.0,
               hold_s: float = 3.0, x0=None, perturb_m: float = 0.005,
-              threshold_m: float = AMPLITUDE_THRESHOLD_M, rtol: float = 1e-4) -> RampDown:
+              threshold_m: float = AMPLITUDE_THRESHOLD_M, rtol: float = 1e-4,
+              actuators=None) -> RampDown:
     """The ramp-down method: decelerate from a hunting state, record where hunting dies.
 
     Parameters
@@ -387,6 +388,9 @@ def ramp_down(model, v_start: float, v_end: float, *, decel: float = 1.0,
         Amplitude below which the cycle has died (m).
     rtol : float
         Solver tolerance.
+    actuators : callable, optional
+        ``actuators(t, x)`` yaw-actuator torques (N m), as :func:`simulate`: the nonlinear
+        critical speed of a closed loop.
 
     Returns
     -------
@@ -400,7 +404,7 @@ def ramp_down(model, v_start: float, v_end: float, *, decel: float = 1.0,
                          f"{hold_s!r}")
     ramp = SpeedRamp(float(v_start), float(v_end), float(decel), float(hold_s))
     x = _perturbed(model, perturb_m) if x0 is None else np.asarray(x0, float)
-    run = simulate(model, ramp.duration, V=ramp, x0=x, rtol=rtol)
+    run = simulate(model, ramp.duration, V=ramp, x0=x, rtol=rtol, actuators=actuators)
     t = np.asarray(run.time)
     tp, ap = _envelope(t, run.signal(_lead(model)))
     vp = ramp(tp)
