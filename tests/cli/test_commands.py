@@ -163,7 +163,7 @@ def test_vertical_bad_input(capsys, args, needle):
 
 
 COMMANDS = ["stability", "modes", "sweep", "dropouts", "ride", "comfort", "curve",
-            "contact", "hunting", "calibrate", "report"]
+            "contact", "hunting", "simulate", "bifurcation", "calibrate", "report"]
 
 
 def test_explicit_command_modules():
@@ -171,8 +171,8 @@ def test_explicit_command_modules():
 
     assert [m.__name__ for m in cli.COMMAND_MODULES] == [
         "articss.cli.lateral", "articss.cli.vertical", "articss.cli.comfort",
-        "articss.cli.curve", "articss.cli.contact", "articss.cli.calibrate",
-        "articss.cli.report"]
+        "articss.cli.curve", "articss.cli.contact", "articss.cli.nonlinear",
+        "articss.cli.calibrate", "articss.cli.report"]
     assert "{" + ",".join(COMMANDS) + "}" in cli.build_parser().format_usage()
 
 

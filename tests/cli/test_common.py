@@ -85,6 +85,9 @@ def test_cli_constants_equal_the_library_ones():
     from articss.contact.conicity import METHODS
 
     assert common.CONICITY_METHODS == METHODS
+    from articss.contact.creep import LAWS
+
+    assert common.CREEP_LAWS == LAWS
     assert common.MAX_SPEED_KMH == MAX_SPEED_KMH
     from articss.cli.comfort import DEFAULT_LATERAL_TRACK, LATERAL_TRACKS
 

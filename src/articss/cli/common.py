@@ -51,6 +51,10 @@ GYROSCOPIC = ("complete", "report", "none")
 #: kept here so that ``articss --help`` imports no contact module: a test holds the two equal).
 CONICITY_METHODS = ("en15302", "harmonic", "regression")
 
+#: The creep-force laws (:data:`articss.contact.creep.LAWS`; kept here for a light ``--help``:
+#: a test holds the two equal).
+CREEP_LAWS = ("linear", "she", "polach")
+
 #: Highest ``--band`` upper limit, Hz: beyond it the rigid-body models and the track spectra
 #: (wavelengths down to ~0.2 m at 300 km/h) say nothing meaningful.
 BAND_MAX_HZ = 500.0

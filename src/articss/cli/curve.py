@@ -19,6 +19,7 @@ equilibrium prints its reason (``equilibrium: false``, no wheelsets) and exits w
 from __future__ import annotations
 
 from .common import (
+    CREEP_LAWS,
     DENSE_MAX_CARS,
     UsageError,
     add_common_options,
@@ -282,7 +283,7 @@ def register(subparsers) -> None:
                    help="curve on the contact table of this wheel-rail pair (S1002/60E1/40; "
                         "files: 'my.whl,my.ban,40'): nonlinear geometry, creep and two-point "
                         "flange contact, Y/Q against Nadal")
-    p.add_argument("--law", choices=["polach", "she", "linear"],
+    p.add_argument("--law", "--creep-law", dest="law", choices=CREEP_LAWS,
                    help="creep-force law with --contact (default polach)")
     p.add_argument("--mu", type=float_arg(0.0, 1.0, lo_open=True), metavar="MU",
                    help="friction coefficient with --contact, (0, 1] (default 0.3)")
