@@ -131,6 +131,11 @@ def test_positive_keys_accept_positive_values_and_refuse_others(key, factor):
 @settings(max_examples=40, deadline=None)
 @given(key=st.sampled_from(_NONNEG), value=st.floats(0.0, 1e8))
 def test_nonnegative_keys(key, value):
+    if key in ("f11", "f33") and value == 0.0:
+        # one of Kalker's coefficients alone at 0 is no contact (they vanish together)
+        with pytest.raises(ParameterError, match="vanish together"):
+            load_parameters(overrides={key: value})
+        return
     assert load_parameters(overrides={key: value})[key] == pytest.approx(value)
     if value > 0:
         with pytest.raises(ParameterError, match=key):

@@ -679,8 +679,11 @@ def contact_from_args(args, point):
     UsageError
         A contact option without ``--contact``, or ``--set`` of a key ``--contact`` sets.
     """
+    if not hasattr(args, "linearisation"):
+        # a command whose --contact is its own (curve, simulate, bifurcation) evaluates the
+        # contact table itself instead of a linearisation at one amplitude
+        return point, None
     spec = getattr(args, "contact", None)
-    # (a command without --contact may have options of these names of its own)
     extra = [f"--{n.replace('_', '-')}" for n in ("amplitude_mm", "gauge_mm",
                                                    "wheel_radius_mm", "linearisation")
              if hasattr(args, "contact") and getattr(args, n, None) is not None]

@@ -26,7 +26,7 @@ from importlib import resources
 from pathlib import Path
 from types import MappingProxyType
 
-from .results import jsonable
+from ..results import jsonable
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -55,6 +55,9 @@ __all__ = [
     "scale_problems",
     "read_toml",
     "unknown_parameter",
+    "CAR_KEYS",
+    "TRUCK_KEYS",
+    "JOINT_KEYS",
 ]
 
 
@@ -67,148 +70,19 @@ class ParameterScaleWarning(UserWarning):
     (:func:`scale_problems`): the analyses run, but their numbers may be round-off."""
 
 
-# key -> (unit, description, rule) with rule "pos" (> 0), "nonneg" (>= 0) or "any".
-_SPEC: dict[str, tuple[str, str, str]] = {
-    "m_c": ("kg", "car body mass", "pos"),
-    "m_t": ("kg", "truck frame mass", "pos"),
-    "m_w": ("kg", "wheelset mass", "pos"),
-    "m_j": ("kg", "articulation joint mass", "nonneg"),
-    "i_cx": ("kg m^2", "car body roll inertia", "pos"),
-    "i_cz": ("kg m^2", "car body yaw inertia", "pos"),
-    "i_cy": ("kg m^2", "car body pitch inertia", "pos"),
-    "i_tx": ("kg m^2", "truck frame roll inertia", "pos"),
-    "i_tz": ("kg m^2", "truck frame yaw inertia", "pos"),
-    "i_ty": ("kg m^2", "truck frame pitch inertia", "pos"),
-    "i_wx": ("kg m^2", "wheelset roll inertia", "pos"),
-    "i_wy": ("kg m^2", "wheelset spin inertia", "pos"),
-    "i_wz": ("kg m^2", "wheelset yaw inertia", "pos"),
-    "k_px": ("N/m", "primary longitudinal stiffness per axle box", "nonneg"),
-    "k_py": ("N/m", "primary lateral stiffness per axle box", "nonneg"),
-    "k_pz": ("N/m", "primary vertical stiffness per axle box", "nonneg"),
-    "c_px": ("N s/m", "primary longitudinal damping per axle box", "nonneg"),
-    "c_py": ("N s/m", "primary lateral damping per axle box", "nonneg"),
-    "c_pz": ("N s/m", "primary vertical damping per axle box", "nonneg"),
-    "k_sy": ("N/m", "joint-to-truck lateral stiffness", "nonneg"),
-    "c_sy": ("N s/m", "joint-to-truck lateral damping", "nonneg"),
-    "k_sz": ("N/m", "secondary vertical stiffness per spring", "nonneg"),
-    "c_sz": ("N s/m", "secondary vertical damping per damper", "nonneg"),
-    "k_jtf": ("N m/rad", "female joint-to-truck yaw stiffness", "nonneg"),
-    "k_jtm": ("N m/rad", "male joint-to-truck yaw stiffness", "nonneg"),
-    "c_jtf": ("N m s/rad", "female joint-to-truck yaw damping", "nonneg"),
-    "c_jtm": ("N m s/rad", "male joint-to-truck yaw damping", "nonneg"),
-    # Read by the series-damper model only (articss.models.series_dampers); 0: none.
-    "k_series_yaw": ("N m/rad", "stiffness in series with each yaw damper (0: none)",
-                     "nonneg"),
-    "k_series_pz": ("N/m", "stiffness in series with each primary vertical damper, per axle "
-                    "box (0: none)", "nonneg"),
-    "k_s": ("N/m", "joint-to-truck vertical stiffness", "nonneg"),
-    "c_s": ("N s/m", "joint-to-truck vertical damping", "nonneg"),
-    "k_cx": ("N m/rad", "inter-car roll stiffness", "nonneg"),
-    "c_cx": ("N m s/rad", "inter-car roll damping", "nonneg"),
-    "k_cz": ("N m/rad", "inter-car yaw stiffness", "nonneg"),
-    "c_cz": ("N m s/rad", "inter-car yaw damping", "nonneg"),
-    "k_cy": ("N m/rad", "inter-car pitch stiffness", "nonneg"),
-    "c_cy": ("N m s/rad", "inter-car pitch damping", "nonneg"),
-    "f11": ("N", "lateral creep coefficient per wheel", "nonneg"),
-    "f12": ("N m", "lateral-spin creep coefficient per wheel", "any"),
-    "f22": ("N m^2", "spin creep coefficient per wheel", "nonneg"),
-    "f33": ("N", "longitudinal creep coefficient per wheel", "nonneg"),
-    "conicity": ("-", "effective conicity", "nonneg"),
-    "delta": ("-", "contact angle coefficient", "any"),
-    "gamma": ("-", "roll angle coefficient", "any"),
-    "delta0": ("rad", "contact angle offset", "any"),
-    "w_app": ("N", "applied load W_app of a wheelset: the sum over its two wheels (eq. 2-5)",
-              "nonneg"),
-    "r0": ("m", "centred rolling radius", "pos"),
-    "a": ("m", "track semi-gauge", "pos"),
-    "b": ("m", "primary suspension lateral semi-distance", "pos"),
-    "p": ("m", "secondary suspension lateral semi-distance", "pos"),
-    "s_f": ("m", "car cg to front joint", "pos"),
-    "s_r": ("m", "car cg to rear joint", "pos"),
-    "d_f": ("m", "truck cg to front wheelset", "pos"),
-    "d_r": ("m", "truck cg to rear wheelset", "pos"),
-    "h3": ("m", "joint lateral suspension height above truck cg", "any"),
-    "h4": ("m", "primary lateral suspension depth below truck cg", "any"),
-    "a_tf": ("m", "truck cg to front secondary vertical spring", "nonneg"),
-    "a_tr": ("m", "truck cg to rear secondary vertical spring", "nonneg"),
-    "c_f": ("m", "printed c_f of Table 2-2 (vertical geometry)", "nonneg"),
-    "c_r": ("m", "printed c_r of Table 2-2 (vertical geometry)", "nonneg"),
-    "h_floor": ("m", "car-body floor height above the model's car-body cg, the joint level "
-                "r0 + h4 + h3 (negative: below)", "any"),
-    "s_end": ("m", "end car cg to its conventional end truck (Model II)", "pos"),
-    "w_app_end": ("N", "applied load W_app of a wheelset (both wheels) on Model II end trucks",
-                  "nonneg"),
-    "m_j_end": ("kg", "mass at the outer end point of a Model II end car", "nonneg"),
-    # Steady-state curving only (articss.curving); not in the report.
-    "flange_clearance": ("m", "wheelset lateral play to flange contact, per side", "pos"),
-    "cant_base": ("m", "rail-centre distance over which cant is measured", "pos"),
-}
-
-# Optional end-truck connection keys of Model II: absent means "same as the inner key".
-INHERIT: dict[str, str] = {
-    "k_sy_end": "k_sy",
-    "c_sy_end": "c_sy",
-    "k_yaw_end": "k_jtm",
-    "c_yaw_end": "c_jtm",
-    "k_sz_end": "k_sz",
-    "c_sz_end": "c_sz",
-    "h3_end": "h3",
-    "k_s_end": "k_s",
-    "c_s_end": "c_s",
-}
-for _k, _parent in INHERIT.items():
-    _u, _d, _r = _SPEC[_parent]
-    _SPEC[_k] = (_u, f"Model II end-truck connection: {_d}", _r)
-
-SECTION_SPEC: dict[str, dict[str, tuple[str, str, str]]] = {
-    "conventional": {
-        "m_c": ("kg", "conventional body mass", "pos"),
-        "i_cx": ("kg m^2", "conventional body roll inertia", "pos"),
-        "i_cz": ("kg m^2", "conventional body yaw inertia", "pos"),
-        "i_cy": ("kg m^2", "conventional body pitch inertia", "pos"),
-        "s_t": ("m", "body cg to each truck centre", "pos"),
-        "l_end": ("m", "body cg to its coupler", "pos"),
-        "k_sy": ("N/m", "secondary lateral stiffness per truck", "nonneg"),
-        "c_sy": ("N s/m", "secondary lateral damping per truck", "nonneg"),
-        "k_yaw": ("N m/rad", "secondary yaw stiffness per truck", "nonneg"),
-        "c_yaw": ("N m s/rad", "yaw damping per truck", "nonneg"),
-        "k_sz": ("N/m", "secondary vertical stiffness per spring", "nonneg"),
-        "c_sz": ("N s/m", "secondary vertical damping per damper", "nonneg"),
-        "w_app": ("N", "applied load W_app of a wheelset (both wheels, eq. 2-5)", "nonneg"),
-    },
-    "coupler": {
-        "k_y": ("N/m", "coupler lateral stiffness", "nonneg"),
-        "c_y": ("N s/m", "coupler lateral damping", "nonneg"),
-        "k_yaw": ("N m/rad", "coupler yaw stiffness", "nonneg"),
-        "c_yaw": ("N m s/rad", "coupler yaw damping", "nonneg"),
-        "k_z": ("N/m", "coupler vertical stiffness", "nonneg"),
-        "c_z": ("N s/m", "coupler vertical damping", "nonneg"),
-        "l_overhang": ("m", "end truck centre to coupler face", "nonneg"),
-    },
-}
-
-#: Keys that may be overridden per car, per truck and per joint.
-CAR_KEYS = frozenset(
-    "m_c i_cx i_cz i_cy s_f s_r c_f c_r k_cx c_cx k_cz c_cz k_cy c_cy h_floor".split()
+# The key tables (units, rules, inheritance, per-element keys) are data of their own module.
+from .spec import (  # noqa: E402
+    BASE_KEYS,
+    CAR_KEYS,
+    ELEMENT_KEYS,
+    INHERIT,
+    JOINT_KEYS,
+    OPTION_KEYS,
+    SECTION_SPEC,
+    SPEC,
+    TRUCK_KEYS,
+    UNITS,
 )
-TRUCK_KEYS = frozenset(
-    (
-        "m_t m_w i_tx i_tz i_ty i_wx i_wy i_wz k_px k_py k_pz c_px c_py c_pz k_sy c_sy "
-        "k_sz c_sz k_jtf k_jtm c_jtf c_jtm k_series_yaw k_series_pz k_s c_s f11 f12 f22 f33 "
-        "conicity delta gamma delta0 w_app r0 a b p d_f d_r h3 h4 a_tf a_tr"
-    ).split()
-)
-JOINT_KEYS = frozenset({"m_j"})
-_ELEMENT_KEYS = {"car": CAR_KEYS, "truck": TRUCK_KEYS, "joint": JOINT_KEYS}
-
-BASE_KEYS = frozenset(k for k in _SPEC if k not in INHERIT)
-#: Keys of an element option that the pure-damper models do not read (their derivatives are
-#: zero by construction; :mod:`articss.models.series_dampers` reads them).
-OPTION_KEYS = frozenset({"k_series_yaw", "k_series_pz"})
-UNITS: Mapping[str, str] = MappingProxyType({k: v[0] for k, v in _SPEC.items()})
-#: Every base key: ``(unit, description, rule)``, rule ``"pos"`` (> 0), ``"nonneg"`` (>= 0)
-#: or ``"any"``.
-SPEC: Mapping[str, tuple[str, str, str]] = MappingProxyType(_SPEC)
 
 
 def baseline_path() -> Path:
@@ -301,7 +175,7 @@ def _check_value(key: str, value, rule: str) -> float:
 
 def _parse_element_section(name: str) -> tuple[str, str]:
     kind, _, idx = name.partition(".")
-    if kind not in _ELEMENT_KEYS or not idx:
+    if kind not in ELEMENT_KEYS or not idx:
         raise ParameterError(f"unknown section {name!r}")
     if idx not in ("first", "last"):
         try:
@@ -348,7 +222,7 @@ class Parameters:
             return self.values[key]
         if key in INHERIT:
             return self.values[INHERIT[key]]
-        raise _unknown(key, _SPEC, "parameter set")
+        raise _unknown(key, SPEC, "parameter set")
 
     def __getattr__(self, key: str) -> float:
         if key.startswith("_"):
@@ -377,7 +251,7 @@ class Parameters:
     def _element(self, kind: str, index: int, count: int) -> dict[str, float]:
         if not 1 <= index <= count:
             raise ParameterError(f"{kind} index {index} out of range 1..{count}")
-        keys = _ELEMENT_KEYS[kind]
+        keys = ELEMENT_KEYS[kind]
         out = {k: self[k] for k in keys if k in self.values}
         for tag in _tags(index, count):
             out.update(self.elements.get(f"{kind}.{tag}", {}))
@@ -514,9 +388,9 @@ def _tags(index: int, count: int) -> list[str]:
 def _apply(key: str, value, values: dict, sections: dict, elements: dict) -> None:
     parts = key.split(".")
     if len(parts) == 1:
-        if key not in _SPEC:
-            raise _unknown(key, _SPEC, "parameter set")
-        values[key] = _check_value(key, value, _SPEC[key][2])
+        if key not in SPEC:
+            raise _unknown(key, SPEC, "parameter set")
+        values[key] = _check_value(key, value, SPEC[key][2])
     elif len(parts) == 2 and parts[0] in SECTION_SPEC:
         spec = SECTION_SPEC[parts[0]]
         if parts[1] not in spec:
@@ -524,14 +398,14 @@ def _apply(key: str, value, values: dict, sections: dict, elements: dict) -> Non
         sections[parts[0]][parts[1]] = _check_value(key, value, spec[parts[1]][2])
     elif len(parts) == 3:
         kind, idx = _parse_element_section(f"{parts[0]}.{parts[1]}")
-        keys = _ELEMENT_KEYS[kind]
+        keys = ELEMENT_KEYS[kind]
         if parts[2] not in keys:
             raise _unknown(parts[2], keys, f"section [{kind}.{idx}]")
         elements.setdefault(f"{kind}.{idx}", {})[parts[2]] = _check_value(
-            key, value, _SPEC[parts[2]][2]
+            key, value, SPEC[parts[2]][2]
         )
     else:
-        raise _unknown(key, list(_SPEC) + list(SECTION_SPEC), "parameter set")
+        raise _unknown(key, list(SPEC) + list(SECTION_SPEC), "parameter set")
 
 
 def _check_creep(values: Mapping, elements: Mapping) -> None:
@@ -620,7 +494,7 @@ def _from_toml(data: dict, source: str, base: Parameters | None) -> Parameters:
             elif key in SECTION_SPEC:
                 for sk, sv in value.items():
                     _apply(f"{key}.{sk}", sv, values, sections, elements)
-            elif key in _ELEMENT_KEYS:
+            elif key in ELEMENT_KEYS:
                 # TOML parses [car.3] as {"car": {"3": {...}}}
                 for idx, table in value.items():
                     if not isinstance(table, dict):
@@ -628,7 +502,7 @@ def _from_toml(data: dict, source: str, base: Parameters | None) -> Parameters:
                     for ek, ev in table.items():
                         _apply(f"{key}.{idx}.{ek}", ev, values, sections, elements)
             else:
-                raise _unknown(key, list(SECTION_SPEC) + list(_ELEMENT_KEYS) + ["nonlinear"],
+                raise _unknown(key, list(SECTION_SPEC) + list(ELEMENT_KEYS) + ["nonlinear"],
                                source)
         else:
             _apply(key, value, values, sections, elements)
@@ -758,7 +632,7 @@ CONTACT_ANGLE_BOUND = 1000.0
 
 def _largest_by_unit(base: Parameters) -> dict[str, float]:
     out: dict[str, float] = {}
-    pairs = [(_SPEC[k][0], v) for k, v in base.values.items()]
+    pairs = [(SPEC[k][0], v) for k, v in base.values.items()]
     pairs += [(SECTION_SPEC[s][k][0], v) for s, vals in base.sections.items()
               for k, v in vals.items()]
     for unit, v in pairs:
@@ -830,13 +704,13 @@ def scale_problems(params: Parameters, factor: float = SCALE_FACTOR) -> list[str
                        "and makes the matrices ill-conditioned")
 
     for key, value in params.values.items():
-        check(key, key, value, _SPEC, base.values)
+        check(key, key, value, SPEC, base.values)
     for sec, vals in params.sections.items():
         for key, value in vals.items():
             check(f"{sec}.{key}", key, value, SECTION_SPEC[sec], base.sections.get(sec, {}))
     for el, vals in params.elements.items():
         for key, value in vals.items():
-            check(f"{el}.{key}", key, value, _SPEC, base.values)
+            check(f"{el}.{key}", key, value, SPEC, base.values)
     return out
 
 
