@@ -85,6 +85,15 @@ def test_bifurcation_json_contract_and_a_ramp_that_does_not_end(capsys, tmp_path
     assert {"linear_critical_speed_kmh", "nonlinear_critical_speed_kmh", "branch"} <= set(obj)
     assert obj["linear_critical_speed_kmh"] == pytest.approx(116.4, abs=0.1)
     assert obj["nonlinear_critical_speed_kmh"] is None
+    # the quasi-linear estimate of the same consist and pair, computed directly
+    from articss.nonlinear import quasi_linear_estimate
+
+    nl = nonlinear_model(articss.articulated(1), "S1002/60E1/40", creep_law="linear")
+    q = quasi_linear_estimate(nl)
+    assert obj["quasi_linear_critical_speed_kmh"] == pytest.approx(
+        q.lowest_critical_speed_kmh, rel=1e-12)
+    assert obj["quasi_linear"]["lowest_is_upper_bound"] is False
+    assert obj["quasi_linear_critical_speed_kmh"] < obj["linear_critical_speed_kmh"]
     assert "did not die" in obj["ramp"]["message"]
     assert any("extend the grid" in n for n in obj["notes"])
     assert [p["speed_kmh"] for p in obj["branch"]] == pytest.approx([100.0, 90.0])

@@ -70,7 +70,15 @@ def test_ramp_down_speed_is_the_lowest_branch_speed():
     assert {"linear_critical_speed_kmh", "nonlinear_critical_speed_kmh", "branch"} <= set(d)
     assert {"speed_kmh", "amplitude_mm", "frequency_hz", "stable"} <= set(d["branch"][0])
     assert d["unstable_branch"].startswith("not computed")
+    # the quasi-linear estimate of the same pair beside them: its lowest point (92.2 km/h
+    # measured) lies between the ramp-down and the linearisation's critical speed
+    from articss.nonlinear import quasi_linear_estimate
+
+    q = quasi_linear_estimate(nl).lowest_critical_speed_kmh
+    assert d["quasi_linear_critical_speed_kmh"] == pytest.approx(q, rel=1e-12)
+    assert res.ramp.speed < q * KMH < res.linear.speed
     cp = res.plot()
+    assert any("quasi-linear" in t.get_text() for t in cp.axes[0, 0].get_legend().get_texts())
     assert cp.axes[0, 0].get_xlabel() == "speed [km/h]"
 
 
@@ -93,3 +101,30 @@ def test_bad_inputs():
         ramp_down(nl.lateral, 30.0, 20.0)
     with pytest.raises(ValueError, match="at least two speeds"):
         bifurcation(nl, [30.0])
+
+
+def test_quasi_linear_estimate_is_the_hunting_study_of_the_same_pair():
+    """The estimate is the contact issue's quasi_linear_hunting of the same consist and
+    pair: named as the command line names it, with the model's r0 as the wheel radius, a
+    table built independently by parse_contact gives the same curve. Measured (1 car,
+    S1002/60E1/40): the lowest point 92.2 km/h at 0.44 mm, below the centre's 116.4 km/h
+    and subcritical (the curve falls from its smallest amplitude)."""
+    from articss.contact import parse_contact
+    from articss.models import ModelPoint
+    from articss.nonlinear import quasi_linear_estimate
+    from articss.studies import quasi_linear_hunting
+
+    nl = nonlinear_model(articss.articulated(1), "S1002/60E1/40", creep_law="linear")
+    q = quasi_linear_estimate(nl)
+    r0 = float(nl.lateral.consist.trucks[0].values["r0"])
+    pair = parse_contact("S1002/60E1/40", wheel_radius_mm=1e3 * r0)
+    ref = quasi_linear_hunting(pair.table(roll=True), ModelPoint(n_cars=1), n_jobs=1)
+    assert q.lowest_critical_speed_kmh == pytest.approx(ref.lowest_critical_speed_kmh,
+                                                        rel=1e-9)
+    assert np.allclose(q.critical_speed_kmh, ref.critical_speed_kmh, rtol=1e-9,
+                       equal_nan=True)
+    lin = linear_critical_speed(nl, vmin=80 * KMH, vmax=140 * KMH, n=7)
+    assert q.lowest_critical_speed_kmh * KMH < lin.speed
+    assert q.bifurcation == "subcritical" and not q.lowest_is_upper_bound
+    with pytest.raises(ValueError, match="no contact table"):
+        quasi_linear_estimate(nonlinear_model(articss.articulated(1)))

@@ -12,8 +12,10 @@ the limits beside them, flags, per-axle detail, the run's statistics and notes a
 linearised consist, the ramp-down nonlinear critical speed, the stable limit-cycle branch
 by long runs and both branches by shooting (``--shooting N``); keys
 ``linear_critical_speed_kmh``, ``nonlinear_critical_speed_kmh``, ``branch`` (``speed_kmh``,
-``amplitude_mm``, ``frequency_hz``, ``stable``) are a contract. One car by default: a 10-car
-ramp-down costs 1.2 times the one-car one (measured), but a shooting step integrates one
+``amplitude_mm``, ``frequency_hz``, ``stable``) are a contract, with
+``quasi_linear_critical_speed_kmh`` (the lowest point of the quasi-linear hunting curve of the
+same consist and table, :func:`articss.nonlinear.quasi_linear_estimate`). One car by default:
+a 10-car ramp-down costs 1.2 times the one-car one (measured), but a shooting step integrates one
 column per state (ten times as many) of a ten times larger system (``--cars``).
 """
 
@@ -57,14 +59,16 @@ def model_from_args(args):
     articss.nonlinear.NonlinearConsist
     """
     from ..nonlinear import nonlinear_model
-    from .common import point_from_args
+    from .common import point_and_contact_from_args
 
     law = args.creep_law or ("polach" if args.contact else "linear")
     if law != "linear" and not args.contact:
         raise UsageError(f"--creep-law {law} needs --contact (the saturation needs the "
                          "contact's normal load and ellipse)")
-    return nonlinear_model(point_from_args(args).model(), args.contact, creep_law=law,
-                           mu=args.mu)
+    # the point without the linearised contact: the nonlinear consist evaluates the table
+    # itself (a linearisation would need the contact options these commands do not have)
+    point = point_and_contact_from_args(args, contact=False)[0]
+    return nonlinear_model(point.model(), args.contact, creep_law=law, mu=args.mu)
 
 
 def _track(args, model, speed, duration):
@@ -192,6 +196,13 @@ def cmd_bifurcation(args) -> None:
              (f"{res.ramp.speed / KMH:.1f} km/h" if res.ramp.found else
               f"NOT FOUND ({res.ramp.message})"),
              f"{'speed km/h':>10} {'amplitude mm':>12} {'freq Hz':>8}  cycle"]
+    vq = res.quasi_linear_critical_speed
+    if res.quasi_linear is not None:
+        q = res.quasi_linear
+        lines.insert(-1, "quasi-linear estimate (lowest point of the hunting curve): " +
+                     (f"{vq / KMH:.1f} km/h at {q.lowest_at_amplitude_mm:.3f} mm" if vq == vq
+                      else "none (" + ("stable throughout" if q.stable_throughout else
+                                       "only an upper bound") + ")"))
     for p in res.branch:
         amp = "-" if p.amplitude != p.amplitude else f"{1e3 * p.amplitude:.3f}"
         fr = "-" if p.frequency != p.frequency else f"{p.frequency:.2f}"

@@ -32,6 +32,7 @@ from .bifurcation import (
     bifurcation,
     limit_cycle_branch,
     linear_critical_speed,
+    quasi_linear_estimate,
     ramp_down,
 )
 from .dynamics import OUTPUT_GROUPS, ConsistDynamics
@@ -54,4 +55,4 @@ __all__ = ["nonlinear_model", "NonlinearConsist", "simulate", "NonlinearResponse
            "BifurcationResult", "BranchPoint", "LinearCritical", "RampDown", "SpeedRamp",
            "limit_cycle_branch", "linear_critical_speed", "ramp_down", "RunSpec", "BatchRow",
            "run_batch", "run_one", "batch_grid", "PeriodicOrbit", "periodic_orbit",
-           "shooting_branch"]
+           "shooting_branch", "quasi_linear_estimate"]

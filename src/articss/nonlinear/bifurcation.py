@@ -14,7 +14,10 @@
   below the threshold ends the branch. **Only attracting cycles are found this way**: the
   unstable branch of a subcritical bifurcation (the saddle cycles between the stable cycle and
   the centred state) comes from shooting (:mod:`articss.nonlinear.shooting`).
-* :func:`bifurcation`: all three and the verdict (subcritical when the cycle persists below
+* :func:`quasi_linear_estimate`: the quasi-linear estimate of the contact issue
+  (:func:`articss.studies.quasi_linear_hunting` on the model's own contact table and consist):
+  the lowest critical speed over the amplitude of the tread linearisation.
+* :func:`bifurcation`: all of these and the verdict (subcritical when the cycle persists below
   the linear critical speed), and optionally both branches by shooting
   (:func:`articss.nonlinear.shooting.shooting_branch`: Newton on the period map, Floquet
   multipliers, continued in the amplitude through the fold onto the unstable branch).
@@ -34,7 +37,8 @@ from .simulate import simulate
 
 __all__ = ["SpeedRamp", "LinearCritical", "BranchPoint", "RampDown", "BifurcationResult",
            "linear_critical_speed", "ramp_down", "limit_cycle_branch", "bifurcation",
-           "amplitude_frequency", "AMPLITUDE_THRESHOLD_M"]
+           "amplitude_frequency", "quasi_linear_estimate", "ramp_result",
+           "AMPLITUDE_THRESHOLD_M"]
 
 #: Amplitude of the leading wheelset's lateral displacement below which no limit cycle is
 #: counted (m): a thousand times the solver's displacement tolerance at the default rtol, and
@@ -405,28 +409,59 @@ def ramp_down(model, v_start: float, v_end: float, *, decel: float = 1.0,
     ramp = SpeedRamp(float(v_start), float(v_end), float(decel), float(hold_s))
     x = _perturbed(model, perturb_m) if x0 is None else np.asarray(x0, float)
     run = simulate(model, ramp.duration, V=ramp, x0=x, rtol=rtol, actuators=actuators)
-    t = np.asarray(run.time)
-    tp, ap = _envelope(t, run.signal(_lead(model)))
+    return ramp_result(np.asarray(run.time), run.signal(_lead(model)), ramp, run.status,
+                       run.message, run.stats.wall_time_s, threshold_m)
+
+
+def ramp_result(t, y, ramp: SpeedRamp, status: str, message: str = "",
+                wall_time_s: float = math.nan,
+                threshold_m: float = AMPLITUDE_THRESHOLD_M) -> RampDown:
+    """Read a ramp-down run: the speed at the last peak above the threshold.
+
+    The one reading of :func:`ramp_down`, also for a run made elsewhere (a closed loop
+    through ``control.input_output_response``).
+
+    Parameters
+    ----------
+    t : array_like
+        Times of the run (s).
+    y : array_like
+        The leading wheelset's ``y_rel`` (m).
+    ramp : SpeedRamp
+        The run's speed profile.
+    status : str
+        ``"completed"`` or the event that ended the run.
+    message : str
+        The run's own message (for a run that did not complete).
+    wall_time_s : float
+        s.
+    threshold_m : float
+        Amplitude below which the cycle has died (m).
+
+    Returns
+    -------
+    RampDown
+    """
+    t = np.asarray(t, float)
+    v_start, v_end, hold_s = ramp.v_start, ramp.v_end, ramp.hold_s
+    tp, ap = _envelope(t, y)
     vp = ramp(tp)
     on_ramp = tp >= hold_s
-    if run.status != "completed":
-        msg = f"the run ended with {run.status} at {t[-1]:.2f} s ({run.message})"
-        return RampDown(math.nan, False, ramp, run.status, msg, tp, vp, ap,
-                        run.stats.wall_time_s)
+    if status != "completed":
+        msg = f"the run ended with {status} at {t[-1]:.2f} s ({message})"
+        return RampDown(math.nan, False, ramp, status, msg, tp, vp, ap, wall_time_s)
     if not on_ramp.any() or ap[on_ramp][0] < threshold_m:
         msg = (f"no hunting at the start ({v_start / KMH:.0f} km/h): the amplitude is below "
                f"{1e3 * threshold_m:g} mm when the ramp begins; start higher")
-        return RampDown(math.nan, False, ramp, run.status, msg, tp, vp, ap,
-                        run.stats.wall_time_s)
+        return RampDown(math.nan, False, ramp, status, msg, tp, vp, ap, wall_time_s)
     above = np.flatnonzero(on_ramp & (ap >= threshold_m))
     last = above[-1]
     if last == ap.size - 1 or not np.any(on_ramp[last + 1:] & (ap[last + 1:] < threshold_m)):
         msg = f"the hunting did not die down to {v_end / KMH:.0f} km/h"
-        return RampDown(math.nan, False, ramp, run.status, msg, tp, vp, ap,
-                        run.stats.wall_time_s)
+        return RampDown(math.nan, False, ramp, status, msg, tp, vp, ap, wall_time_s)
     v = float(vp[last])
-    return RampDown(v, True, ramp, run.status, f"hunting dies at {v / KMH:.1f} km/h", tp, vp,
-                    ap, run.stats.wall_time_s)
+    return RampDown(v, True, ramp, status, f"hunting dies at {v / KMH:.1f} km/h", tp, vp, ap,
+                    wall_time_s)
 
 
 @dataclass(frozen=True)
@@ -441,6 +476,9 @@ class BifurcationResult:
     notes : tuple of str
     orbits : tuple of PeriodicOrbit
         Cycles by shooting (stable and unstable), empty when not asked for.
+    quasi_linear : articss.studies.HuntingResult or None
+        The quasi-linear hunting curve of the same consist and contact table
+        (:func:`quasi_linear_estimate`); None without a table or when not asked for.
     """
 
     linear: LinearCritical
@@ -448,6 +486,17 @@ class BifurcationResult:
     branch: tuple
     notes: tuple
     orbits: tuple = ()
+    quasi_linear: object = None
+
+    @property
+    def quasi_linear_critical_speed(self) -> float:
+        """Lowest point of the quasi-linear hunting curve (m/s); NaN without the curve, when
+        it is stable throughout or when the lowest point is only an upper bound (unstable
+        already at the search's lowest speed)."""
+        q = self.quasi_linear
+        if q is None or q.lowest_critical_speed_kmh is None or q.lowest_is_upper_bound:
+            return math.nan
+        return q.lowest_critical_speed_kmh * KMH
 
     @property
     def fold_speed(self) -> float:
@@ -492,14 +541,21 @@ class BifurcationResult:
         -------
         dict
             ``linear_critical_speed_kmh``, ``nonlinear_critical_speed_kmh`` (the ramp-down's),
-            ``branch`` (``speed_kmh``, ``amplitude_mm``, ``frequency_hz``, ``stable`` ...);
-            ``lowest_branch_speed_kmh``, ``subcritical``, ``ramp``, ``linear``, ``notes``.
+            ``quasi_linear_critical_speed_kmh`` (the quasi-linear curve's lowest point; None
+            without a table, stable throughout or only an upper bound: ``quasi_linear`` says
+            which), ``branch`` (``speed_kmh``, ``amplitude_mm``, ``frequency_hz``, ``stable``
+            ...); ``lowest_branch_speed_kmh``, ``subcritical``, ``ramp``, ``linear``,
+            ``quasi_linear``, ``notes``.
         """
         low = self.lowest_branch_speed
         out = {"linear_critical_speed_kmh": (self.linear.speed / KMH if self.linear.found
                                              else None),
                "nonlinear_critical_speed_kmh": (self.ramp.speed / KMH if self.ramp.found
                                                 else None),
+               "quasi_linear_critical_speed_kmh": (self.quasi_linear_critical_speed / KMH
+                                                   if math.isfinite(
+                                                       self.quasi_linear_critical_speed)
+                                                   else None),
                "branch": [p.to_dict() for p in self.branch],
                "lowest_branch_speed_kmh": low / KMH if math.isfinite(low) else None,
                "subcritical": self.subcritical,
@@ -509,6 +565,7 @@ class BifurcationResult:
                "fold_speed_kmh": (self.fold_speed / KMH if math.isfinite(self.fold_speed)
                                   else None),
                "ramp": self.ramp.to_dict(), "linear": self.linear.to_dict(),
+               "quasi_linear": _quasi_summary(self.quasi_linear),
                "notes": list(self.notes)}
         return result_dict(out, list(out))
 
@@ -516,7 +573,8 @@ class BifurcationResult:
 def bifurcation(model, speeds, *, v_start: float | None = None, v_end: float | None = None,
                 decel: float = 1.0, hold_s: float = 3.0, settle_s: float = 3.0,
                 measure_s: float = 2.0, threshold_m: float = AMPLITUDE_THRESHOLD_M,
-                vmax_linear: float = 160.0, shooting_points: int = 0) -> BifurcationResult:
+                vmax_linear: float = 160.0, shooting_points: int = 0,
+                quasi_linear: bool = True) -> BifurcationResult:
     """Linear critical speed, ramp-down nonlinear critical speed and the stable branch.
 
     Parameters
@@ -539,10 +597,17 @@ def bifurcation(model, speeds, *, v_start: float | None = None, v_end: float | N
         Orbits by shooting (0: none), from the cycle at the lowest speed of the long-run
         branch, continued in amplitude through the fold
         (:func:`articss.nonlinear.shooting.shooting_branch`).
+    quasi_linear : bool
+        Add the quasi-linear estimate (:func:`quasi_linear_estimate`; a fraction of a second
+        for one car) when the model has a contact table.
 
     Returns
     -------
     BifurcationResult
+
+    See Also
+    --------
+    quasi_linear_estimate, articss.studies.quasi_linear_hunting
     """
     _check_model(model)
     grid = sorted(float(v) for v in speeds)
@@ -579,7 +644,93 @@ def bifurcation(model, speeds, *, v_start: float | None = None, v_end: float | N
         notes.append("shooting: no stable cycle on the grid to start from")
     else:
         notes.append("the unstable branch is not computed (give shooting points)")
-    return BifurcationResult(lin, ramp, branch, tuple(notes), tuple(orbits))
+    quasi = None
+    if quasi_linear and model.contact is not None:
+        quasi = quasi_linear_estimate(model)
+        notes.extend(_quasi_notes(model, quasi))
+    elif quasi_linear:
+        notes.append("quasi-linear estimate: not computed (constant conicity: no amplitude "
+                     "dependence)")
+    return BifurcationResult(lin, ramp, branch, tuple(notes), tuple(orbits), quasi)
+
+
+def quasi_linear_estimate(model, amplitudes_mm=None, *, vmin_kmh: float = 20.0,
+                          vmax_kmh: float = 600.0):
+    """The quasi-linear hunting curve of the model's own consist and contact table.
+
+    :func:`articss.studies.quasi_linear_hunting` on ``model.contact.table`` (the table the
+    nonlinear consist evaluates, built for its ``r0``, before its jump smoothing) and the point
+    of its linear model (:meth:`articss.models.ModelPoint.of`): every amplitude's contact
+    linearised (EN 15302 conicity, Γ, Δ, Kalker's creep coefficients at the static loads) and
+    the linear consist's critical speed searched. Its lowest point
+    (``lowest_critical_speed_kmh``) is the classic estimate of the nonlinear critical speed.
+
+    Parameters
+    ----------
+    model : NonlinearConsist
+        With a contact table.
+    amplitudes_mm : sequence of float, optional
+        Amplitudes (mm); default the study's 20 from 0.1 mm to the largest on the tread.
+    vmin_kmh, vmax_kmh : float
+        Searched speed range (km/h).
+
+    Returns
+    -------
+    articss.studies.HuntingResult
+
+    Raises
+    ------
+    ValueError
+        A model without a contact table.
+
+    See Also
+    --------
+    bifurcation : beside the linear and nonlinear critical speeds.
+    """
+    from ..models.factory import ModelPoint
+    from ..studies.hunting import quasi_linear_hunting
+
+    _check_model(model)
+    if model.contact is None:
+        raise ValueError("quasi_linear_estimate: the model has no contact table (constant "
+                         "conicity has no amplitude dependence)")
+    return quasi_linear_hunting(model.contact.table, ModelPoint.of(model.lateral),
+                                amplitudes_mm, vmin_kmh=vmin_kmh, vmax_kmh=vmax_kmh, n_jobs=1)
+
+
+def _quasi_notes(model, quasi) -> list:
+    """What the quasi-linear estimate leaves out of the nonlinear model, and its validity."""
+    out = []
+    if quasi.lowest_critical_speed_kmh is None:
+        out.append(f"quasi-linear estimate: stable at every amplitude up to "
+                   f"{quasi.vmax_kmh:g} km/h")
+    elif quasi.lowest_is_upper_bound:
+        out.append(f"quasi-linear estimate: unstable already at {quasi.vmin_kmh:g} km/h "
+                   "(only an upper bound: no value given)")
+    else:
+        out.append(f"quasi-linear estimate: lowest critical speed "
+                   f"{quasi.lowest_critical_speed_kmh:.1f} km/h at "
+                   f"{quasi.lowest_at_amplitude_mm:.3f} mm ({quasi.amplitude_mm.size} "
+                   f"amplitudes, {quasi.method} linearisation of the unsmoothed table, "
+                   "Kalker's linear creep at the static loads, linear suspension)")
+    if model.core.wr.law != "linear":
+        out.append(f"quasi-linear estimate: Kalker's linear creep, the nonlinear model's "
+                   f"{model.core.wr.law!r} law is not in it")
+    return out
+
+
+def _quasi_summary(quasi) -> dict | None:
+    if quasi is None:
+        return None
+    return {"lowest_critical_speed_kmh": quasi.lowest_critical_speed_kmh,
+            "lowest_at_amplitude_mm": quasi.lowest_at_amplitude_mm,
+            "lowest_is_upper_bound": quasi.lowest_is_upper_bound,
+            "small_amplitude_critical_speed_kmh": quasi.linear_critical_speed_kmh,
+            "bifurcation": quasi.bifurcation, "stable_throughout": quasi.stable_throughout,
+            "method": quasi.method, "amplitude_mm": [float(a) for a in quasi.amplitude_mm],
+            "critical_speed_kmh": [None if not math.isfinite(v) else float(v)
+                                   for v in quasi.critical_speed_kmh],
+            "reading": quasi.reading()}
 
 
 def _check_model(model) -> None:
