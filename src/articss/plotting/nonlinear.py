@@ -180,7 +180,7 @@ def plot_run_safety(response, safety, signals=None, path=None):
 
 def plot_bifurcation(result, ax=None):
     """Limit-cycle amplitude against speed: the stable branch, the ramp-down's envelope, the
-    linear and nonlinear critical speeds.
+    linear, quasi-linear and nonlinear critical speeds.
 
     Parameters
     ----------
@@ -223,6 +223,10 @@ def plot_bifurcation(result, ax=None):
     if result.linear.found:
         a.axvline(kmh * result.linear.speed, color="k", ls="--", lw=1,
                   label=f"linear critical {kmh * result.linear.speed:.1f} km/h")
+    vq = getattr(result, "quasi_linear_critical_speed", float("nan"))
+    if np.isfinite(vq):
+        a.axvline(kmh * vq, color="C4", ls="-.", lw=1,
+                  label=f"quasi-linear estimate {kmh * vq:.1f} km/h")
     if ramp.found:
         a.axvline(kmh * ramp.speed, color="C1", ls=":", lw=1.2,
                   label=f"nonlinear critical (ramp) {kmh * ramp.speed:.1f} km/h")
@@ -249,3 +253,53 @@ def save_bifurcation(result, path) -> None:
     cp = plot_bifurcation(result)
     cp.figure.savefig(path)
     plt.close(cp.figure)
+
+
+def plot_nonlinear_designs(result, title=None):
+    """Linear designs on the nonlinear plant: critical speeds and ride, linear beside
+    nonlinear (two bar panels).
+
+    Parameters
+    ----------
+    result : articss.design.nonlinear_plant.NonlinearDesigns
+        From :func:`articss.design.nonlinear_designs`.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    control.ControlPlot
+        Missing values (not found, not computed, unstable) are drawn as no bar and named in
+        the bar's label.
+    """
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
+    labels = [r.label for r in result.rows]
+    x = np.arange(len(labels))
+
+    def bars(ax, values, dx, name, color):
+        vals = [np.nan if v is None else float(v) for v in values]
+        ax.bar(x + dx, np.nan_to_num(vals, nan=0.0), 0.38, label=name, color=color)
+        for k, v in enumerate(vals):
+            if not np.isfinite(v):
+                ax.text(x[k] + dx, 0.0, "n/a", ha="center", va="bottom", fontsize="small")
+
+    bars(a1, [r.linear_critical_kmh for r in result.rows], -0.2,
+         "linear (design model, constant conicity)", "C0")
+    bars(a1, [r.nonlinear_critical_kmh for r in result.rows], 0.2,
+         "nonlinear (ramp-down, table)", "C1")
+    a1.set_ylabel("critical speed [km/h]")
+    bars(a2, [r.ride_linear_rms for r in result.rows], -0.2, "linearised plant", "C0")
+    bars(a2, [r.ride_nonlinear_rms for r in result.rows], 0.2,
+         f"nonlinear, |u| <= {result.u_max:g} N m", "C1")
+    a2.set_ylabel(f"worst-car floor lateral acc. RMS [m/s²] at "
+                  f"{result.ride_speed * 3.6:.0f} km/h")
+    for a in (a1, a2):
+        a.set_xticks(x, labels)
+        a.set_xlabel("design")
+        a.legend(fontsize="small")
+        a.grid(True, axis="y", alpha=0.3)
+    if title:
+        fig.suptitle(title)
+    return control_plot([a1, a2])
