@@ -14,6 +14,10 @@ Lateral ride (:mod:`~articss.design.lateral_ride`, :mod:`~articss.design.yaw_con
     lateral damping, Pareto front), :func:`h2_yaw_control` (``control.h2syn`` on the yaw
     actuators, evaluated over speed as an :class:`OutputFeedbackLoop`) and
     :func:`compare_yaw_controllers` (passive, LQR, H2 on both criteria).
+Nonlinear plant (:mod:`~articss.design.nonlinear_plant`)
+    :func:`nonlinear_designs`: the passive consist, the passive optimum, the LQR and the H2
+    controllers closed around the nonlinear consist (``articss.nonlinear``) with actuator
+    saturation: linear against nonlinear critical speeds and ride.
 Vertical
     :func:`ride_h2` (RMS as an H2 norm of track filter x Padé consist x ISO weighting, built
     with ``control.interconnect`` so signal names survive), :func:`optimal_secondary_damping`,
@@ -42,6 +46,7 @@ from .lateral_ride import (
     lateral_ride_tradeoff,
     sy_end_ratio,
 )
+from .nonlinear_plant import NonlinearDesignRow, NonlinearDesigns, nonlinear_designs
 from .vertical import (
     RideH2,
     SuspensionResult,
@@ -92,6 +97,9 @@ __all__ = [
     "ControllerRow",
     "YawControlComparison",
     "compare_yaw_controllers",
+    "NonlinearDesigns",
+    "NonlinearDesignRow",
+    "nonlinear_designs",
 ]
 
 __getattr__ = moved_names(__name__, {"pareto_mask": "articss.studies.tradeoff:pareto_mask"})
