@@ -52,6 +52,7 @@ from .beyond import add_beyond_items, add_curving_arrangement_items
 from .contact_items import add_contact_items
 from .curving_contact_items import add_contact_curving_items
 from .lateral import add_lateral_items
+from .nonlinear_items import add_nonlinear_items
 from .page import describe_element, render_page
 from .runner import Report, ReportError
 from .vertical import add_vertical_items
@@ -237,6 +238,7 @@ def write_report(out_dir="articss-report", params=None, n_cars: int = 10, quick:
     add_curving_arrangement_items(r)
     add_contact_items(r)
     add_contact_curving_items(r)
+    add_nonlinear_items(r)
     r.run()
     elapsed = time.perf_counter() - t0
     index = out / "index.html"

@@ -258,7 +258,9 @@ def render_page(r, elapsed: float) -> str:
                        ("curving-arrangement", "Beyond the report: curving and arrangement"),
                        ("contact", "Beyond the report: real wheels and rails"),
                        ("curving-contact", "Beyond the report: curving on real wheels and "
-                                           "rails")):
+                                           "rails"),
+                       ("nonlinear", "Beyond the report: linear designs on the nonlinear "
+                                     "plant")):
         items = [it for it in r.items if it.section == sec]
         body = "".join(f'<section class="item" id="{it.id}"><h3>{html.escape(it.title)}</h3>'
                        f"{it.body}</section>\n" for it in items)
