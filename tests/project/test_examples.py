@@ -25,6 +25,8 @@ CASES = {
     "nonlinear_yaw_control.py": (["passive: amplitude", "table LQR",
                                   "ct.interconnect + input_output_response"],
                                  ["nonlinear_yaw_control.png"]),
+    "nonlinear_designs.py": (["linear km/h", "passive", "LQR", "not computed"],
+                             ["nonlinear_designs.png"]),
 }
 
 
