@@ -130,3 +130,20 @@ def test_result_serialises_with_the_design_packages_linear_speeds(lat, lqr):
     assert "km/h" in a1.get_ylabel() and "m/s²" in a2.get_ylabel()
     with pytest.raises(ValueError, match="unknown design"):
         nonlinear_designs(designs=("PID",))
+
+
+def test_on_the_constant_conicity_plant_linear_and_nonlinear_ride_agree():
+    """The constant-conicity nonlinear consist is the linear model (its linearisation equals
+    state_space to round-off), so its ride on random track must equal the linearised loop's
+    for every design: an independent check of the linear ride's loops (the LQR's A - B K,
+    the H2 controller's measurement rows and its D22 compensation) against the nonlinear
+    runs (simulate; control.interconnect). Measured: 1.3e-4 passive, 1.4e-4 LQR (simulate at
+    rtol 1e-4), 3.5e-6 H2; tolerance 1e-3, the solvers' error on an RMS. On the table the two
+    differ by 6-15 %."""
+    res = nonlinear_designs(contact=None, designs=("passive", "LQR", "H2"), ramps=False,
+                            ride_duration=2.0)
+    assert res.contact == "constant conicity"
+    for r in res.rows:
+        assert r.ride_status == "completed"
+        assert r.ride_nonlinear_rms == pytest.approx(r.ride_linear_rms, rel=1e-3)
+    assert res.row("H2").peak_torque > 0.0

@@ -24,6 +24,7 @@ controller, ``control.forced_response`` on the same track inputs) against nonlin
 from __future__ import annotations
 
 import math
+import time
 import warnings
 from dataclasses import dataclass, field
 
@@ -337,21 +338,18 @@ def _linear_ride(nl, V, t, U, K=None, h2=None):
     A, B, C, D = (np.asarray(m, float) for m in (lin.A, lin.B, lin.C, lin.D))
     if h2 is not None:
         ctrl, meas = h2
+        # the same measurements as the nonlinear loop, without the torque's direct term
         rows = []
-        for name in meas:
-            flat = name.replace(".", "_")
-            if flat.endswith("_yaw_vel"):
-                r = np.zeros(A.shape[0])
-                r[list(lin.state_labels).index(flat[:-4] + "_dot")] = 1.0
-                rows.append(r)
+        for kind, i in _measure_rows(nl, meas):
+            if kind == "x":
+                rows.append(np.eye(A.shape[0])[i])
             else:
-                rows.append(C[list(lin.output_labels).index(
-                    flat.replace("_y_acc", "_floor_y_acc"))])
+                rows.append(C[i])
         Cm = np.array(rows)
         Ak, Bk, Ck = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C))
         Acl = np.block([[A, B[:, ia] @ Ck], [Bk @ Cm, Ak]])
         Bcl = np.vstack([B[:, it], np.zeros((Ak.shape[0], len(it)))])
-        Ccl = np.hstack([C[fl] , D[fl][:, ia] @ Ck])
+        Ccl = np.hstack([C[fl], D[fl][:, ia] @ Ck])
     else:
         Acl = A if K is None else A - B[:, ia] @ K
         Bcl = B[:, it]
@@ -450,7 +448,7 @@ def nonlinear_designs(n_cars: int = 1, contact="S1002/60E1/40", *, creep_law: st
     rows = []
     opt = optimal_yaw_damping(lat.consist, vmax_kmh=vmax_kmh)
     for label in designs:
-        model, law, h2 = nl, None, None
+        model, law, h2, K = nl, None, None, None
         if label == "passive":
             vc = critical_speed(lat, vmax_kmh=vmax_kmh).speed_kmh
         elif label == "passive optimum":
@@ -467,7 +465,7 @@ def nonlinear_designs(n_cars: int = 1, contact="S1002/60E1/40", *, creep_law: st
             vc = des.critical_kmh
             h2 = (des.controller, des.measurements)
         rows.append(_row(label, model, vc, law, h2, u_max, ramp, ride_speed, t, U, exc,
-                         ride_duration, K if label == "LQR" else None))
+                         ride_duration, K))
     if opt.value >= 0.99 * opt.bounds[1]:
         notes.append(f"passive optimum: the yaw damping sits at its search bound "
                      f"({opt.bounds[1]:.3g} N m s/rad): the linear optimum is unbounded there")
@@ -477,7 +475,8 @@ def nonlinear_designs(n_cars: int = 1, contact="S1002/60E1/40", *, creep_law: st
                  f"{track} alignment seed {seed}, after the first {RIDE_SKIP_S:g} s; linear = "
                  "the table plant's linearisation at the centred state with the unsaturated "
                  "controller, same track inputs")
-    return NonlinearDesigns(tuple(rows), lat.consist.describe(), str(contact), creep_law,
+    name = "constant conicity" if contact is None else str(getattr(contact, "name", contact))
+    return NonlinearDesigns(tuple(rows), lat.consist.describe(), name, creep_law,
                             u_max, float(design_speed), float(ride_speed),
                             float(ride_duration), track, int(seed), ramp, float(opt.value),
                             tuple(notes))
@@ -495,7 +494,7 @@ def _row(label, model, vc, law, h2, u_max, ramp, V, t, U, exc, duration, K):
         else:
             peak = 0.0
         ride_lin = _linear_ride(model, V, t, U, K=K)
-        path = "simulate" + ("(actuators=sat(-K x))" if law is not None else "")
+        path = "simulate" + (" (actuators = sat(-K x))" if law is not None else "")
     else:
         loop = h2_nonlinear_loop(model, *h2, u_max=u_max)
         resp = _h2_run(loop, model, t, U, V)
@@ -520,8 +519,6 @@ def _row(label, model, vc, law, h2, u_max, ramp, V, t, U, exc, duration, K):
 
 def _h2_ramp(nl, h2, u_max, ramp: SpeedRamp) -> RampDown:
     """The ramp-down of the H2 loop through python-control, read as ramp_down reads its run."""
-    import time
-
     loop = h2_nonlinear_loop(nl, *h2, u_max=u_max)
     x0 = nl.centred_state()
     x0[nl.state_position(_lead_state(nl))] = 0.005
