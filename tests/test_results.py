@@ -337,6 +337,17 @@ def results():
             30.0, 0.22, np.zeros(3), 0.01, 5e-4, np.array([0.9 + 0.1j]), 1.0 + 0j, True, 3,
             1e-8),
     })
+    from articss.design.nonlinear_plant import NonlinearDesignRow, NonlinearDesigns
+    from articss.nonlinear import SpeedRamp
+
+    row = NonlinearDesignRow("LQR", 390.8, None, "not computed", 0.08, 0.07, "completed",
+                             1800.0, False, "simulate")
+    out.update({
+        "articss.design.nonlinear_plant.NonlinearDesignRow": row,
+        "articss.design.nonlinear_plant.NonlinearDesigns": NonlinearDesigns(
+            (row,), "1 car", "S1002/60E1/40", "linear", 5e3, 83.3, 27.8, 4.0, "erri-low", 1,
+            SpeedRamp(41.7, 16.7, 1.0, 2.0), 2e6, ("a note",)),
+    })
     return out
 
 
