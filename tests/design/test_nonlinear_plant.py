@@ -147,3 +147,14 @@ def test_on_the_constant_conicity_plant_linear_and_nonlinear_ride_agree():
         assert r.ride_status == "completed"
         assert r.ride_nonlinear_rms == pytest.approx(r.ride_linear_rms, rel=1e-3)
     assert res.row("H2").peak_torque > 0.0
+
+
+def test_a_ride_above_the_linearised_critical_speed_is_flagged():
+    """At 130 km/h the table plant's linearisation is unstable (critical 116.4 km/h): its
+    ride is no number (NaN, None in JSON), while the nonlinear run still gives one (its
+    limit cycle is bounded)."""
+    res = nonlinear_designs(designs=("passive",), ramps=False, ride_speed=130 * KMH,
+                            ride_duration=1.5)
+    r = res.row("passive")
+    assert math.isnan(r.ride_linear_rms) and r.to_dict()["ride_linear_rms_m_s2"] is None
+    assert r.ride_status != "completed" or math.isfinite(r.ride_nonlinear_rms)

@@ -61,6 +61,9 @@ FLAGS = {
     "h2_yaw_control": "the passive reference above its critical speed is nan; the closed "
                       "loop is checked by its poles (DesignError)",
     "compare_yaw_controllers": "the passive row above its critical speed is nan",
+    "nonlinear_designs": "a linearised loop unstable at the ride speed has ride_linear_rms = "
+                         "nan (None in JSON; tests/design/test_nonlinear_plant.py); the "
+                         "nonlinear runs end with their events",
 }
 
 # name -> a transfer function: computed for an unstable model, with a warning and a mark
