@@ -158,3 +158,29 @@ def test_a_ride_above_the_linearised_critical_speed_is_flagged():
     r = res.row("passive")
     assert math.isnan(r.ride_linear_rms) and r.to_dict()["ride_linear_rms_m_s2"] is None
     assert r.ride_status != "completed" or math.isfinite(r.ride_nonlinear_rms)
+
+
+def test_the_h2_loop_beyond_the_table_ends_with_its_event(lat):
+    """python-control's path raises beyond the contact table: the H2 run (ride and ramp) is
+    reported as the event, not a traceback and not a number."""
+    from articss.contact import contact_geometry, standard_profile
+    from articss.design.nonlinear_plant import _h2_ramp, _h2_run
+    from articss.nonlinear import SpeedRamp
+
+    narrow = contact_geometry(standard_profile("S1002"), standard_profile("60E1"),
+                              wheel_radius_mm=450.0, roll=True, y_max_mm=4.0)
+    nl = nonlinear_model(lat, narrow, creep_law="linear")
+    h2 = design.h2_yaw_control(lat, 300 * KMH, evaluate_speed=False)
+    loop = h2_nonlinear_loop(nl, h2.controller, h2.measurements)
+    x0 = nl.centred_state()
+    x0[nl.state_position("truck1.ws1.y")] = 3.5e-3
+    x0[nl.state_position("truck1.ws1.y_dot")] = 0.3
+    t = np.linspace(0.0, 0.5, 101)
+    resp, status, message = _h2_run(loop, nl, t, np.zeros((loop.ninputs, t.size)), 40.0, x0)
+    assert resp is None and status == "contact_range"
+    assert "beyond the contact table" in message
+    # the ramp starts the leading wheelset 5 mm off centre: beyond this table at once
+    ramp = _h2_ramp(nl, (h2.controller, h2.measurements), np.inf,
+                    SpeedRamp(60.0, 50.0, 10.0, 0.0))
+    assert ramp.status == "contact_range" and not ramp.found
+    assert ramp.to_dict()["speed_kmh"] is None and "contact_range" in ramp.message

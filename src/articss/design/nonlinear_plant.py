@@ -35,6 +35,7 @@ from ..checks import KMH
 from ..models.factory import ModelPoint
 from ..nonlinear import nonlinear_model, ramp_down, random_track, simulate
 from ..nonlinear.bifurcation import RampDown, SpeedRamp, ramp_result
+from ..nonlinear.wheelrail import ContactRangeError, WheelLiftError
 from ..results import nonfinite_as_none, result_dict
 from ..stability.search import critical_speed
 from .lateral import lqr_yaw_control, optimal_yaw_damping
@@ -75,7 +76,8 @@ class NonlinearDesignRow:
     ride_status : str
         The nonlinear ride run's status (``"completed"`` or its event).
     peak_torque : float
-        Largest actuator torque of the nonlinear ride run (N m); 0 passive.
+        Largest actuator torque of the nonlinear ride run (N m); 0 passive; NaN when the H2
+        run was stopped by an event (python-control's path keeps no partial output).
     saturated : bool
         The torque reached ``u_max`` in the nonlinear ride run.
     path : str
@@ -104,7 +106,8 @@ class NonlinearDesignRow:
             "label", "linear_critical_kmh", "nonlinear_critical_kmh", "ramp_message",
             ("ride_linear_rms_m_s2", nonfinite_as_none("ride_linear_rms")),
             ("ride_nonlinear_rms_m_s2", nonfinite_as_none("ride_nonlinear_rms")),
-            "ride_status", ("peak_torque_nm", "peak_torque"), "saturated", "path"])
+            "ride_status", ("peak_torque_nm", nonfinite_as_none("peak_torque")), "saturated",
+            "path"])
 
 
 @dataclass(frozen=True)
@@ -367,13 +370,25 @@ def _floor_rows(run) -> np.ndarray:
 
 
 def _h2_run(loop, nl, t, U, V, x0=None):
+    """The loop's run, or the event that stopped it: ``(response or None, status, message)``.
+
+    python-control's path cannot stop a run at an event as ``simulate`` does: the plant
+    raises beyond the table or at wheel lift, and the run is then reported by that event."""
     x = np.zeros(loop.nstates)
     if x0 is not None:
         x[: nl.nstates] = x0
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        return control.input_output_response(loop, t, U, x, params={"V": V},
-                                             solve_ivp_kwargs={"rtol": 1e-4, "atol": 1e-8})
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            resp = control.input_output_response(
+                loop, t, U, x, params={"V": V}, solve_ivp_kwargs={"rtol": 1e-4, "atol": 1e-8})
+    except ContactRangeError as err:
+        return None, "contact_range", str(err)
+    except WheelLiftError as err:
+        return None, "wheel_lift", str(err)
+    if not getattr(resp, "success", True):
+        return resp, "solver_failure", "python-control's solver failed"
+    return resp, "completed", ""
 
 
 def nonlinear_designs(n_cars: int = 1, contact="S1002/60E1/40", *, creep_law: str = "linear",
@@ -465,7 +480,7 @@ def nonlinear_designs(n_cars: int = 1, contact="S1002/60E1/40", *, creep_law: st
             vc = des.critical_kmh
             h2 = (des.controller, des.measurements)
         rows.append(_row(label, model, vc, law, h2, u_max, ramp, ride_speed, t, U, exc,
-                         ride_duration, K))
+                         K))
     if opt.value >= 0.99 * opt.bounds[1]:
         notes.append(f"passive optimum: the yaw damping sits at its search bound "
                      f"({opt.bounds[1]:.3g} N m s/rad): the linear optimum is unbounded there")
@@ -482,7 +497,7 @@ def nonlinear_designs(n_cars: int = 1, contact="S1002/60E1/40", *, creep_law: st
                             tuple(notes))
 
 
-def _row(label, model, vc, law, h2, u_max, ramp, V, t, U, exc, duration, K):
+def _row(label, model, vc, law, h2, u_max, ramp, V, t, U, exc, K):
     acts = model.core.n_act
     if h2 is None:
         run = simulate(model, t, V=V, track=exc, actuators=law)
@@ -497,17 +512,19 @@ def _row(label, model, vc, law, h2, u_max, ramp, V, t, U, exc, duration, K):
         path = "simulate" + (" (actuators = sat(-K x))" if law is not None else "")
     else:
         loop = h2_nonlinear_loop(model, *h2, u_max=u_max)
-        resp = _h2_run(loop, model, t, U, V)
-        out = np.asarray(resp.outputs)
-        names = list(loop.output_labels)
-        floor = out[[i for i, s in enumerate(names) if s.endswith("_floor_y_acc")]]
-        ok = bool(resp.success) if hasattr(resp, "success") else True
-        status = "completed" if ok else "solver_failure"
-        ride_nl = _worst_rms(np.asarray(resp.time), floor) if ok else math.nan
-        peak = float(np.abs(out[-acts:]).max())
+        resp, status, _ = _h2_run(loop, model, t, U, V)
+        ride_nl, peak = math.nan, math.nan
+        if resp is not None:
+            out = np.asarray(resp.outputs)
+            names = list(loop.output_labels)
+            floor = out[[i for i, s in enumerate(names) if s.endswith("_floor_y_acc")]]
+            if status == "completed":
+                ride_nl = _worst_rms(np.asarray(resp.time), floor)
+            peak = float(np.abs(out[-acts:]).max())
         ride_lin = _linear_ride(model, V, t, U, h2=h2)
         path = "control.interconnect + control.input_output_response"
-    saturated = bool(math.isfinite(u_max) and peak >= u_max * (1 - 1e-9))
+    saturated = bool(math.isfinite(u_max) and math.isfinite(peak)
+                     and peak >= u_max * (1 - 1e-9))
     vn, msg = None, "not computed"
     if ramp is not None:
         rd = (ramp_down(model, ramp.v_start, ramp.v_end, decel=ramp.decel, hold_s=ramp.hold_s,
@@ -524,13 +541,14 @@ def _h2_ramp(nl, h2, u_max, ramp: SpeedRamp) -> RampDown:
     x0[nl.state_position(_lead_state(nl))] = 0.005
     t = np.linspace(0.0, ramp.duration, int(round(ramp.duration / 0.005)) + 1)
     clock = time.perf_counter()
-    resp = _h2_run(loop, nl, t, np.zeros((loop.ninputs, t.size)), ramp, x0)
+    resp, status, message = _h2_run(loop, nl, t, np.zeros((loop.ninputs, t.size)), ramp, x0)
     wall = time.perf_counter() - clock
+    if resp is None:
+        return RampDown(math.nan, False, ramp, status, f"the run ended with {status} "
+                        f"({message})", np.zeros(0), np.zeros(0), np.zeros(0), wall)
     lead = list(loop.output_labels).index(f"{nl.lateral.consist.trucks[0].name}_ws1_y_rel")
-    status = "completed" if getattr(resp, "success", True) else "solver_failure"
     return ramp_result(np.asarray(resp.time), np.asarray(resp.outputs)[lead], ramp, status,
-                       "" if status == "completed" else "python-control's solver failed",
-                       wall)
+                       message, wall)
 
 
 def _lead_state(nl) -> str:
