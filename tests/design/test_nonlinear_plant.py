@@ -13,6 +13,7 @@ from articss import design
 from articss.checks import KMH
 from articss.design.nonlinear_plant import (
     h2_nonlinear_loop,
+    linear_loop,
     nonlinear_designs,
     saturated_law,
 )
@@ -184,3 +185,19 @@ def test_the_h2_loop_beyond_the_table_ends_with_its_event(lat):
                     SpeedRamp(60.0, 50.0, 10.0, 0.0))
     assert ramp.status == "contact_range" and not ramp.found
     assert ramp.to_dict()["speed_kmh"] is None and "contact_range" in ramp.message
+
+
+def test_the_linear_h2_loop_is_the_designs_output_feedback_loop(lat):
+    """On the constant-conicity plant the linearised H2 loop (the measurements the nonlinear
+    loop uses: truck yaw rates, the car body's lateral acceleration from q'' without the
+    torques' direct term) has the eigenvalues of the design's own closed loop
+    (``H2YawDesign.loop``, an OutputFeedbackLoop), at 250 and 300 km/h: the same loop."""
+    h2 = design.h2_yaw_control(lat, 300 * KMH, evaluate_speed=False)
+    nl = nonlinear_model(lat)
+    for kmh in (250.0, 300.0):
+        V = kmh * KMH
+        ours = np.sort_complex(np.linalg.eigvals(np.asarray(
+            linear_loop(nl, V, h2=(h2.controller, h2.measurements)).A)))
+        ref = np.sort_complex(np.linalg.eigvals(h2.loop.first_order().A(V)))
+        assert ours.size == ref.size
+        assert np.abs(ours - ref).max() <= 1e-7 * np.abs(ref).max()

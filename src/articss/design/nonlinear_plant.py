@@ -33,7 +33,7 @@ import numpy as np
 
 from ..checks import KMH
 from ..models.factory import ModelPoint
-from ..nonlinear import nonlinear_model, ramp_down, random_track, simulate
+from ..nonlinear import nonlinear_model, ramp_down, random_track, simulate, speed_at
 from ..nonlinear.bifurcation import RampDown, SpeedRamp, ramp_result
 from ..nonlinear.wheelrail import ContactRangeError, WheelLiftError
 from ..results import nonfinite_as_none, result_dict
@@ -43,7 +43,7 @@ from .lateral_ride import RIDE_SPEED
 from .yaw_control import h2_yaw_control
 
 __all__ = ["NonlinearDesignRow", "NonlinearDesigns", "nonlinear_designs", "DESIGNS",
-           "saturated_law", "h2_nonlinear_loop"]
+           "saturated_law", "h2_nonlinear_loop", "linear_loop"]
 
 #: The designs compared, in order.
 DESIGNS = ("passive", "passive optimum", "LQR", "H2")
@@ -233,36 +233,28 @@ def _check_limit(u_max) -> float:
 
 
 def _measure_rows(nl, measurements):
-    """Where the H2 design's measurements are on the nonlinear plant: ``("x", i)`` a state
-    (a truck's yaw rate), ``("y", i)`` an output (a car's floor lateral acceleration: the
-    design's ``carK.y_acc`` is the body's centre, the nonlinear plant's nearest output is the
-    floor's centre)."""
-    outs, states = list(nl.output_labels), list(nl.state_labels)
+    """The H2 design's measurements on the nonlinear plant: ``("x", i)`` a state (a truck's
+    yaw rate ``truckK.yaw_vel`` is the state ``truckK_yaw_dot``), ``("qdd", row)`` an
+    acceleration of the linear model's outputs (``carK.y_acc``: its position row over the
+    coordinates times the plant's ``q''``, exact: the outputs are linear in the
+    coordinates)."""
+    states = list(nl.state_labels)
+    lat = nl.lateral
     idx = []
     for name in measurements:
         flat = name.replace(".", "_")
         if flat.endswith("_yaw_vel") and flat[:-4] + "_dot" in states:
             idx.append(("x", states.index(flat[:-4] + "_dot")))
-        elif flat.endswith("_y_acc") and flat.replace("_y_acc", "_floor_y_acc") in outs:
-            idx.append(("y", outs.index(flat.replace("_y_acc", "_floor_y_acc"))))
+        elif name.endswith("_acc") and name[:-4] in lat.output_names:
+            idx.append(("qdd", np.asarray(lat.outputs.row(name[:-4]), float)[:lat.n_dof]))
         else:
             raise ValueError(f"H2 measurement {name!r} has no signal on the nonlinear plant")
     return idx
 
 
-def _direct_term(nl, rows) -> np.ndarray:
-    """``d y / d u`` of the outputs ``rows`` over the actuators: exact, the torques enter the
-    accelerations linearly (``M^-1 B u``), so one difference per actuator is exact."""
-    n_act = nl.core.n_act
-    x = nl.centred_state()
-    u = np.zeros(nl.ninputs)
-    base = nl.outfcn(0.0, x, u, {"V": 50.0})[rows]
-    out = np.zeros((len(rows), n_act))
-    for k in range(n_act):
-        u1 = u.copy()
-        u1[nl.ninputs - n_act + k] = 1.0
-        out[:, k] = nl.outfcn(0.0, x, u1, {"V": 50.0})[rows] - base
-    return out
+def _qdd_rows(idx) -> np.ndarray:
+    rows = [r for k, r in idx if k == "qdd"]
+    return np.array(rows) if rows else np.zeros((0, 0))
 
 
 def h2_nonlinear_loop(nl, controller, measurements, u_max: float = np.inf):
@@ -292,20 +284,32 @@ def h2_nonlinear_loop(nl, controller, measurements, u_max: float = np.inf):
     keep = [s for s in nl.output_labels if s.endswith("_floor_y_acc") or s.endswith("_y_rel")]
     pos = [list(nl.output_labels).index(s) for s in keep]
     idx = _measure_rows(nl, measurements)
-    ys = [i for k, i in idx if k == "y"]
-    # the design compensates the torque's direct term in its accelerations (D22,
-    # OutputFeedbackLoop's C x): the same here, so the loop has no algebraic path
-    d22 = _direct_term(nl, ys) if ys else np.zeros((0, nl.core.n_act))
-    n_act = nl.core.n_act
+    rows = _qdd_rows(idx)
     is_x = np.array([k == "x" for k, _ in idx])
     xi = np.array([i for k, i in idx if k == "x"], int)
+    core, n_act = nl.core, nl.core.n_act
+    # the design compensates the torques' direct term in its accelerations (D22;
+    # OutputFeedbackLoop measures C x): the same here, so the loop has no algebraic path.
+    # The torques enter q'' linearly (M^-1 B u): one evaluation per actuator gives it exactly.
+    x0, u0 = nl.centred_state()[:, None], np.zeros((nl.ninputs, 1))
+    base = core.evaluate(x0, u0, np.array([50.0]), 0.0, 0.0).qdd[:, 0]
+    d22 = np.zeros((rows.shape[0], n_act))
+    for k in range(n_act):
+        u1 = u0.copy()
+        u1[nl.ninputs - n_act + k] = 1.0
+        d22[:, k] = rows @ (core.evaluate(x0, u1, np.array([50.0]), 0.0, 0.0).qdd[:, 0] - base)
 
     def out(t, x, u, params):
-        y = nl.outfcn(t, x, u, params)
+        xc, uc = np.asarray(x, float)[:, None], np.asarray(u, float)[:, None]
+        V = np.atleast_1d(speed_at(params.get("V"), t))
+        kappa, cant = float(params.get("curvature", 0.0)), float(params.get("cant", 0.0))
+        ev = core.evaluate(xc, uc, V, kappa, cant, full=True)
+        nl.check_contact(ev, t)
         m = np.empty(len(idx))
-        m[is_x] = x[xi]
-        m[~is_x] = y[ys] - d22 @ np.asarray(u)[-n_act:]
-        return np.concatenate([m, y[pos]])
+        m[is_x] = xc[xi, 0]
+        if rows.size:
+            m[~is_x] = rows @ ev.qdd[:, 0] - d22 @ uc[-n_act:, 0]
+        return np.concatenate([m, core.outputs(xc, uc, V, kappa, cant, ev=ev)[pos, 0]])
 
     plant = control.nlsys(nl.updfcn, out, name="plant", states=list(nl.state_labels),
                           inputs=list(nl.input_labels), outputs=meas + keep,
@@ -331,8 +335,25 @@ def _worst_rms(t, floor) -> float:
     return float(np.max(np.sqrt(np.mean(np.asarray(floor)[:, late] ** 2, axis=1))))
 
 
-def _linear_ride(nl, V, t, U, K=None, h2=None):
-    """Worst-car floor RMS of the linearised plant with the unsaturated controller."""
+def linear_loop(nl, V, K=None, h2=None):
+    """The linearised plant at the centred state closed with the unsaturated controller.
+
+    Parameters
+    ----------
+    nl : articss.nonlinear.NonlinearConsist
+    V : float
+        Speed (m/s).
+    K : array_like, optional
+        State-feedback gain, ``u = -K x``.
+    h2 : (control.StateSpace, sequence of str), optional
+        The H2 controller and its measurements, as :func:`h2_nonlinear_loop`.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs the track inputs, outputs every floor lateral acceleration (m/s²); states the
+        plant's, then the controller's. No controller: the open loop.
+    """
     lin = nl.linearize(nl.centred_state(), 0, params={"V": V})
     acts = [f"{tr.name}_yaw_actuator" for tr in nl.lateral.consist.trucks]
     ia = [list(lin.input_labels).index(a) for a in acts]
@@ -341,13 +362,11 @@ def _linear_ride(nl, V, t, U, K=None, h2=None):
     A, B, C, D = (np.asarray(m, float) for m in (lin.A, lin.B, lin.C, lin.D))
     if h2 is not None:
         ctrl, meas = h2
-        # the same measurements as the nonlinear loop, without the torque's direct term
+        # the same measurements as the nonlinear loop, without the torques' direct term
+        n = nl.core.n_dof
         rows = []
         for kind, i in _measure_rows(nl, meas):
-            if kind == "x":
-                rows.append(np.eye(A.shape[0])[i])
-            else:
-                rows.append(C[i])
+            rows.append(np.eye(A.shape[0])[i] if kind == "x" else i @ A[n:2 * n])
         Cm = np.array(rows)
         Ak, Bk, Ck = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C))
         Acl = np.block([[A, B[:, ia] @ Ck], [Bk @ Cm, Ak]])
@@ -357,9 +376,14 @@ def _linear_ride(nl, V, t, U, K=None, h2=None):
         Acl = A if K is None else A - B[:, ia] @ K
         Bcl = B[:, it]
         Ccl = C[fl] if K is None else C[fl] - D[fl][:, ia] @ K
-    if np.linalg.eigvals(Acl).real.max() >= 0:
+    return control.ss(Acl, Bcl, Ccl, D[fl][:, it])
+
+
+def _linear_ride(nl, V, t, U, K=None, h2=None):
+    """Worst-car floor RMS of :func:`linear_loop` on the track inputs; NaN where unstable."""
+    sys = linear_loop(nl, V, K, h2)
+    if np.linalg.eigvals(np.asarray(sys.A)).real.max() >= 0:
         return math.nan
-    sys = control.ss(Acl, Bcl, Ccl, D[fl][:, it])
     resp = control.forced_response(sys, t, U)
     return _worst_rms(np.asarray(resp.time), resp.outputs)
 
