@@ -139,7 +139,7 @@ def test_on_the_constant_conicity_plant_linear_and_nonlinear_ride_agree():
     for every design: an independent check of the linear ride's loops (the LQR's A - B K,
     the H2 controller's measurement rows and its D22 compensation) against the nonlinear
     runs (simulate; control.interconnect). Measured: 1.3e-4 passive, 1.4e-4 LQR (simulate at
-    rtol 1e-4), 3.5e-6 H2; tolerance 1e-3, the solvers' error on an RMS. On the table the two
+    rtol 1e-4), 3.6e-6 H2; tolerance 1e-3, the solvers' error on an RMS. On the table the two
     differ by 6-15 %."""
     res = nonlinear_designs(contact=None, designs=("passive", "LQR", "H2"), ramps=False,
                             ride_duration=2.0)
