@@ -75,6 +75,7 @@ class _Run:
         # the speed was checked over the run (simulate); a constant needs no work per call
         self._v = None if callable(V) else np.array([float(V)])
         self._u1 = np.zeros((self.dyn.n_inputs, 1))
+        self._rows = None if track is None else track.input_rows(self.dyn.n_ws)
 
     def speed(self, t):
         if self._v is not None:
@@ -116,11 +117,8 @@ class _Run:
             # the solvers' case: one column, the track rows of a kept input buffer refreshed
             u = self._u1
             if self.track is not None:
-                s = np.interp(t, *self._s) if self._s is not None else v * t
-                w, wd = self.track.at_distance(np.atleast_1d(s), v)
-                k = 3 * self.dyn.n_ws
-                u[:k, 0] = w.ravel()
-                u[k:2 * k, 0] = wd.ravel()
+                s = np.interp(t, *self._s) if self._s is not None else float(v[0]) * t
+                self.track.fill_inputs(s, v, u[:, 0], self._rows)
         else:
             u = self.inputs(t, x)
         ev = self.dyn.evaluate(x, u, v if v.size == m else np.repeat(v, m), self.curvature,
@@ -295,138 +293,194 @@ def simulate(model, t, *, V, track: TrackExcitation | None = None, x0=None, actu
     return _response(model, run, out, method, reason, rho, rtol, a, wall, solver)
 
 
+#: Accepted steps whose wheels are evaluated together (one vectorised evaluation for the
+#: events of this many steps, checked in order afterwards: the same events at the same
+#: states as a check after every step, at a fraction of the per-call cost).
+EVENT_BATCH = 16
+
+
+class _Watch:
+    """The event checks of a run, step after step (what each step leaves for the next)."""
+
+    def __init__(self, model, run: _Run, climb_distance):
+        wr = run.dyn.wr
+        self.wr, self.run, self.climb_distance = wr, run, climb_distance
+        self.names = [f"{w}.{side}" for side in ("left", "right") for w in wr.names]
+        self.nadal = wr.nadal[:, :, 0]                      # (2, n_ws)
+        self.above = np.full(self.nadal.shape, np.nan)      # since when Y/Q exceeds Nadal
+        self.flange_seen = np.zeros(self.nadal.shape, bool)
+        self.clearance = float(model.lateral.consist.params["flange_clearance"])
+        self.prev = None
+        self.creep_max = (0.0, 0.0, "")
+
+    def steps(self, pending, events):
+        """Check the steps ``(t_old, t_new, x_new, dense, evaluations)`` in order.
+
+        Returns the index of the step that ends the run and its stop ``(time, event)``
+        (event None: the evaluation budget), or None.
+        """
+        wr, names, nadal = self.wr, self.names, self.nadal
+        t_new_all = np.array([p[1] for p in pending])
+        ev, _, v_all = self.run.full(t_new_all, np.stack([p[2] for p in pending], axis=1))
+        wh = ev.wheels
+        yq_all = np.stack([wh["yq_l"], wh["yq_r"]])          # (2, n_ws, m)
+        q_all = np.stack([wh["q_l"], wh["q_r"]])
+        climb_all = np.stack([wh["climb_l"], wh["climb_r"]])
+        if wr.geometry is not None:
+            fl_all = np.stack([wh["flange_l"], wh["flange_r"]])
+        else:
+            rel = wh["rel"]
+            fl_all = np.stack([rel > self.clearance, -rel > self.clearance])
+        ratio_all = wh["creep_ratio"]
+        for k, (t_old, t_new, _, _, n_eval) in enumerate(pending):
+            yq, q = yq_all[:, :, k], q_all[:, :, k]
+            stop = None
+            # wheel lift: a vertical load at or below zero; its time by linear interpolation
+            if np.any(q <= 0):
+                i = np.unravel_index(int(np.argmin(q)), q.shape)
+                frac = 1.0 if self.prev is None else _crossing(self.prev[1][i], q[i], 0.0)
+                tl = t_old + frac * (t_new - t_old)
+                where = names[i[0] * wr.n_ws + i[1]]
+                stop = (tl, RunEvent("wheel_lift", tl, where, float(q[i]), 0.0,
+                                     f"t = {tl:.4g} s: wheel {where} lifts (vertical load "
+                                     "<= 0)"))
+            # flange climb: Y/Q above Nadal over the climb distance
+            over = yq > nadal
+            new = over & np.isnan(self.above)
+            if np.any(new):
+                for i in zip(*np.nonzero(new), strict=True):
+                    frac = 0.0 if self.prev is None else _crossing(self.prev[0][i], yq[i],
+                                                                    nadal[i])
+                    self.above[i] = t_old + frac * (t_new - t_old)
+            self.above[~over] = np.nan
+            climbing = climb_all[:, :, k]
+            if stop is None and np.any(climbing):
+                i = np.unravel_index(int(np.argmax(climbing)), climbing.shape)
+                where = names[i[0] * wr.n_ws + i[1]]
+                stop = (t_new, RunEvent(
+                    "flange_climb", t_new, where, float(yq[i]), float(nadal[i]),
+                    f"t = {t_new:.4g} s: wheel {where} climbs its flange (its contact passed "
+                    f"the flange's steepest point, "
+                    f"{np.degrees(wr.geometry.flange_angle[i[0]]):.1f} deg)"))
+            if stop is None and np.any(over):
+                need = self.climb_distance / float(v_all[k])
+                since = np.where(over, self.above, np.inf)
+                i = np.unravel_index(int(np.argmin(since)), since.shape)
+                if t_new - since[i] >= need:
+                    tc = float(since[i] + need)
+                    where = names[i[0] * wr.n_ws + i[1]]
+                    stop = (tc, RunEvent(
+                        "flange_climb", tc, where, float(yq[i]), float(nadal[i]),
+                        f"t = {tc:.4g} s: wheel {where} climbs its flange (Y/Q = "
+                        f"{yq[i]:.2f} above Nadal's {nadal[i]:.2f} for "
+                        f"{self.climb_distance:g} m)"))
+            # validity: flange contact (non-terminal) and creep beyond mu N under a linear law
+            fl = fl_all[:, :, k]
+            for i in zip(*np.nonzero(fl & ~self.flange_seen), strict=True):
+                where = names[i[0] * wr.n_ws + i[1]]
+                what = ("flange contact" if wr.geometry is not None else
+                        f"the flange clearance {1e3 * self.clearance:g} mm of the "
+                        "constant-conicity contact, which has no flange: beyond it the model "
+                        "is not valid")
+                events.append(RunEvent("flange_contact", t_new, where, float(yq[i]),
+                                       float("nan"), f"t = {t_new:.4g} s: wheel {where} "
+                                                     f"reaches {what}", terminal=False))
+            self.flange_seen |= fl
+            ratio = ratio_all[:, k]
+            if wr.law == "linear" and float(ratio.max()) > self.creep_max[0]:
+                self.creep_max = (float(ratio.max()), t_new, wr.names[int(np.argmax(ratio))])
+            self.prev = (yq, q)
+            if stop is not None:
+                return k, stop
+            if n_eval > self.budget:
+                return k, (t_new, None)
+        return None
+
+
 def _integrate(solver, run: _Run, model, times, x_start, climb_distance, budget):
     """Step the solver, sample the outputs, watch the wheels; returns what happened."""
-    dyn = run.dyn
-    wr = dyn.wr
-    names = [f"{w}.{side}" for side in ("left", "right") for w in wr.names]
-    nadal = wr.nadal[:, :, 0]                      # (2, n_ws)
+    wr = run.dyn.wr
+    watch = _Watch(model, run, climb_distance)
+    watch.budget = budget
+    watch.creep_max = (0.0, float(times[0]), "")
     t_samples, x_samples = [times[0]], [x_start.copy()]
     k_next = 1
     events: list[RunEvent] = []
-    above = np.full(nadal.shape, np.nan)          # since when Y/Q exceeds Nadal
-    flange_seen = np.zeros(nadal.shape, bool)
-    creep_max = (0.0, float(times[0]), "")
-    clearance = float(model.lateral.consist.params["flange_clearance"])
     t_old, x_old = float(times[0]), x_start.copy()
-    prev = None
     status = "completed"
     steps = 0
+    pending = []
     while solver.status == "running":
         run.outside = False          # set by any evaluation of this step beyond the table
         msg = solver.step()
         steps += 1
+        final = None                 # an end found by this step itself, after the pending
         if solver.status == "failed" or not np.all(np.isfinite(solver.y)):
             why = msg or "the state became non-finite"
-            events.append(_failure(t_old, x_old, f"solver {solver.__class__.__name__} failed: "
-                                                  f"{why}"))
-            status = "solver_failure"
-            break
-        t_new, x_new = float(solver.t), solver.y.copy()
-        if run.outside:
-            lo, hi = wr.geometry.y_range_m
-            ev, _, _ = run.full(np.array([t_old]), x_old[:, None])
-            w = int(np.argmax(np.abs(ev.rel[:, 0])))
-            events.append(RunEvent(
-                "contact_range", t_old, wr.names[w], float(ev.rel[w, 0]), float(max(-lo, hi)),
-                f"t = {t_old:.4g} s: {wr.names[w]} reached the edge of the contact table "
-                f"({1e3 * lo:g} to {1e3 * hi:g} mm) within the next step; the table is not "
-                "extrapolated"))
-            status = "contact_range"
-            break
-        norm = float(np.linalg.norm(x_new))
-        if norm > _STATE_NORM_MAX:
-            events.append(_failure(t_new, x_new, f"state norm {norm:.3g} beyond any consist's "
-                                                 f"({_STATE_NORM_MAX:g}): the run diverged"))
-            status = "solver_failure"
-            break
-        dense = solver.dense_output()
-        while k_next < len(times) and times[k_next] <= t_new + 1e-12:
-            t_samples.append(times[k_next])
-            x_samples.append(dense(times[k_next]))
-            k_next += 1
-        ev, _, v = run.full(np.array([t_new]), x_new[:, None])
-        wh = ev.wheels
-        yq = np.stack([wh["yq_l"][:, 0], wh["yq_r"][:, 0]])
-        q = np.stack([wh["q_l"][:, 0], wh["q_r"][:, 0]])
-        stop = None
-        # wheel lift: a vertical load at or below zero; its time by linear interpolation
-        if np.any(q <= 0):
-            i = np.unravel_index(int(np.argmin(q)), q.shape)
-            frac = 1.0 if prev is None else _crossing(prev[1][i], q[i], 0.0)
-            tl = t_old + frac * (t_new - t_old)
-            stop = (tl, RunEvent("wheel_lift", tl, names[i[0] * wr.n_ws + i[1]], float(q[i]),
-                                 0.0, f"t = {tl:.4g} s: wheel {names[i[0] * wr.n_ws + i[1]]} "
-                                      "lifts (vertical load <= 0)"))
-        # flange climb: Y/Q above Nadal over the climb distance
-        over = yq > nadal
-        new = over & np.isnan(above)
-        if np.any(new):
-            for i in zip(*np.nonzero(new), strict=True):
-                frac = 0.0 if prev is None else _crossing(prev[0][i], yq[i], nadal[i])
-                above[i] = t_old + frac * (t_new - t_old)
-        above[~over] = np.nan
-        climbing = np.stack([wh["climb_l"][:, 0], wh["climb_r"][:, 0]])
-        if stop is None and np.any(climbing):
-            i = np.unravel_index(int(np.argmax(climbing)), climbing.shape)
-            where = names[i[0] * wr.n_ws + i[1]]
-            stop = (t_new, RunEvent(
-                "flange_climb", t_new, where, float(yq[i]), float(nadal[i]),
-                f"t = {t_new:.4g} s: wheel {where} climbs its flange (its contact passed the "
-                f"flange's steepest point, {np.degrees(wr.geometry.flange_angle[i[0]]):.1f} "
-                "deg)"))
-        if stop is None and np.any(over):
-            need = climb_distance / float(v[0])
-            since = np.where(over, above, np.inf)
-            i = np.unravel_index(int(np.argmin(since)), since.shape)
-            if t_new - since[i] >= need:
-                tc = float(since[i] + need)
-                where = names[i[0] * wr.n_ws + i[1]]
-                stop = (tc, RunEvent(
-                    "flange_climb", tc, where, float(yq[i]), float(nadal[i]),
-                    f"t = {tc:.4g} s: wheel {where} climbs its flange (Y/Q = {yq[i]:.2f} above "
-                    f"Nadal's {nadal[i]:.2f} for {climb_distance:g} m)"))
-        # validity: flange contact (non-terminal) and creep beyond mu N under a linear law
-        if wr.geometry is not None:
-            fl = np.stack([wh["flange_l"][:, 0], wh["flange_r"][:, 0]])
+            final = ("solver_failure", _failure(
+                t_old, x_old, f"solver {solver.__class__.__name__} failed: {why}"))
+        elif run.outside:
+            final = ("contact_range", None)
         else:
-            rel = wh["rel"][:, 0]
-            fl = np.stack([rel > clearance, -rel > clearance])
-        for i in zip(*np.nonzero(fl & ~flange_seen), strict=True):
-            where = names[i[0] * wr.n_ws + i[1]]
-            what = ("flange contact" if wr.geometry is not None else
-                    f"the flange clearance {1e3 * clearance:g} mm of the constant-conicity "
-                    "contact, which has no flange: beyond it the model is not valid")
-            events.append(RunEvent("flange_contact", t_new, where, float(yq[i]), float("nan"),
-                                   f"t = {t_new:.4g} s: wheel {where} reaches {what}",
-                                   terminal=False))
-        flange_seen |= fl
-        ratio = wh["creep_ratio"][:, 0]
-        if wr.law == "linear" and float(ratio.max()) > creep_max[0]:
-            creep_max = (float(ratio.max()), t_new, wr.names[int(np.argmax(ratio))])
-        prev = (yq, q)
-        if stop is not None:
-            ts, event = stop
-            ts = min(max(ts, t_old), t_new)
-            while t_samples and t_samples[-1] > ts:
-                t_samples.pop()
-                x_samples.pop()
-            t_samples.append(ts)
-            x_samples.append(dense(ts))
+            t_new, x_new = float(solver.t), solver.y.copy()
+            norm = float(np.linalg.norm(x_new))
+            if norm > _STATE_NORM_MAX:
+                final = ("solver_failure", _failure(
+                    t_new, x_new, f"state norm {norm:.3g} beyond any consist's "
+                                  f"({_STATE_NORM_MAX:g}): the run diverged"))
+            else:
+                dense = solver.dense_output()
+                while k_next < len(times) and times[k_next] <= t_new + 1e-12:
+                    t_samples.append(times[k_next])
+                    x_samples.append(dense(times[k_next]))
+                    k_next += 1
+                pending.append((t_old, t_new, x_new, dense, run.evaluations))
+                t_old, x_old = t_new, x_new
+        if pending and (final is not None or len(pending) >= EVENT_BATCH
+                        or solver.status != "running"):
+            hit = watch.steps(pending, events)
+            if hit is not None:
+                k, (ts, event) = hit
+                t_old, x_old = pending[k][1], pending[k][2]
+                dense = pending[k][3]
+                if event is None:     # the budget, spent at the end of step k
+                    while t_samples and t_samples[-1] > t_old:
+                        t_samples.pop()
+                        x_samples.pop()
+                    events.append(_failure(t_old, x_old, f"the budget of {budget} "
+                                                         "right-hand-side evaluations is "
+                                                         "spent"))
+                    status = "solver_failure"
+                else:
+                    ts = min(max(ts, pending[k][0]), t_old)
+                    while t_samples and t_samples[-1] > ts:
+                        t_samples.pop()
+                        x_samples.pop()
+                    t_samples.append(ts)
+                    x_samples.append(dense(ts))
+                    events.append(event)
+                    status = event.name
+                break
+            pending = []
+        if final is not None:
+            status, event = final
+            if status == "contact_range":
+                lo, hi = wr.geometry.y_range_m
+                ev, _, _ = run.full(np.array([t_old]), x_old[:, None])
+                w = int(np.argmax(np.abs(ev.rel[:, 0])))
+                event = RunEvent(
+                    "contact_range", t_old, wr.names[w], float(ev.rel[w, 0]),
+                    float(max(-lo, hi)),
+                    f"t = {t_old:.4g} s: {wr.names[w]} reached the edge of the contact table "
+                    f"({1e3 * lo:g} to {1e3 * hi:g} mm) within the next step; the table is not "
+                    "extrapolated")
             events.append(event)
-            status = event.name
             break
-        if run.evaluations > budget:
-            events.append(_failure(t_new, x_new, f"the budget of {budget} right-hand-side "
-                                                 "evaluations is spent"))
-            status = "solver_failure"
-            break
-        t_old, x_old = t_new, x_new
     if status in ("solver_failure", "contact_range") and t_samples[-1] < t_old:
         t_samples.append(t_old)
         x_samples.append(x_old)
     return {"t": np.array(t_samples), "x": np.array(x_samples).T, "events": events,
-            "status": status, "creep_max": creep_max, "steps": steps}
+            "status": status, "creep_max": watch.creep_max, "steps": steps}
 
 
 def _crossing(a, b, level):

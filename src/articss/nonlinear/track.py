@@ -77,9 +77,32 @@ class TrackExcitation:
         return self.x0 + self.dx * (self.coef.shape[2] - 2)
 
     def __post_init__(self):
-        # the given signals only, their coefficients (4, n_given, n + 1) contiguous
+        # the given signals only, as one gather table (n + 1, 4, n_given): one fancy index
+        # per evaluation fetches every wheelset's cubic, and Horner becomes two batched
+        # products with the powers of the offset (fewer numpy calls for the solvers' single
+        # points, where the per-call overhead is the cost)
         rows = [i for i, g in enumerate(self.given) if g]
-        object.__setattr__(self, "_given", (rows, np.ascontiguousarray(self.coef[:, rows, :])))
+        table = np.ascontiguousarray(self.coef[:, rows, :].transpose(2, 0, 1))
+        # the first position of the padding interval relative to each wheelset (m), and as
+        # a number of intervals
+        off = (self.start - self.x0 + self.dx) - np.asarray(self.positions, float)
+        object.__setattr__(self, "_given", (rows, table, off, off / self.dx))
+
+    def _local(self, s, V):
+        """The given signals and their rates, ``(n_ws, m, n_given)`` each."""
+        rows, table, off, off_u = self._given
+        s = np.asarray(s, float)
+        u = off_u[:, None] + s[None, :] * (1.0 / self.dx)
+        j = u.astype(np.intp)
+        np.clip(j, 0, table.shape[0] - 1, out=j)
+        h = (off[:, None] + s[None, :]) - self.dx * j      # offset in the interval (m)
+        c = table[j]                                         # (n_ws, m, 4, n_given)
+        hp = h[..., None] ** _POWERS                         # h^3, h^2, h, 1
+        dp = hp[..., 1:] * _DPOWERS                          # 3 h^2, 2 h, 1
+        w = np.matmul(hp[..., None, :], c)[..., 0, :]
+        wd = np.matmul(dp[..., None, :], c[..., :3, :])[..., 0, :]
+        wd *= np.asarray(V, float).reshape(1, -1, 1)
+        return w, wd
 
     def at_distance(self, s, V):
         """The track under every wheelset when the leading one has run ``s``.
@@ -96,19 +119,50 @@ class TrackExcitation:
         w, w_dot : numpy.ndarray
             ``(3, n_ws, m)``: the signals (m, rad, m) and their rates.
         """
-        s = np.asarray(s, float)
-        # from x0 plus one (zero) padding interval: outside the profile the track is perfect
-        p = (self.start - self.x0 + self.dx) + s[None, :] - self.positions[:, None]
-        j = (p * (1.0 / self.dx)).astype(np.intp)
-        np.minimum(np.maximum(j, 0, out=j), self.coef.shape[2] - 1, out=j)
-        h = p - self.dx * j
-        rows, coef = self._given
-        c = coef[:, :, j]                        # (4, n_given, n_ws, m): one gather
-        w = np.zeros((3,) + p.shape)
-        wd = np.zeros((3,) + p.shape)
-        w[rows] = ((c[0] * h + c[1]) * h + c[2]) * h + c[3]
-        wd[rows] = ((3.0 * c[0] * h + 2.0 * c[1]) * h + c[2]) * np.asarray(V, float)[None, :]
+        rows = self._given[0]
+        lw, lwd = self._local(s, V)
+        w = np.zeros((3,) + lw.shape[:2])
+        wd = np.zeros((3,) + lw.shape[:2])
+        w[rows] = lw.transpose(2, 0, 1)
+        wd[rows] = lwd.transpose(2, 0, 1)
         return w, wd
+
+    def input_rows(self, n_ws: int) -> np.ndarray:
+        """Rows of the consist's inputs that :meth:`fill_inputs` writes, in its order.
+
+        Parameters
+        ----------
+        n_ws : int
+            Number of wheelsets.
+
+        Returns
+        -------
+        numpy.ndarray of int
+            Positions in the input vector (alignment, cross-level, gauge, then the rates,
+            each over the wheelsets) of ``(value or rate, wheelset, given signal)``.
+        """
+        rows = np.asarray(self._given[0], dtype=np.intp)
+        k = np.arange(n_ws)
+        val = rows[None, :] * n_ws + k[:, None]                 # (n_ws, n_given)
+        return np.concatenate([val.ravel(), (val + 3 * n_ws).ravel()])
+
+    def fill_inputs(self, s: float, V, u, idx) -> None:
+        """Write the track at one distance into an input vector (the solvers' single point).
+
+        Parameters
+        ----------
+        s : float
+            Distance run by the leading wheelset (m).
+        V : numpy.ndarray
+            Speed (m/s), ``(1,)``.
+        u : numpy.ndarray
+            Input vector ``(n_inputs,)`` (a view of the column buffer), written in place;
+            the rows of the signals not given are left as they are (zero).
+        idx : numpy.ndarray
+            :meth:`input_rows`.
+        """
+        w, wd = self._local(np.array([s]), V)
+        u[idx] = np.concatenate([w.ravel(), wd.ravel()])
 
     def inputs(self, t, V) -> np.ndarray:
         """Track inputs of the nonlinear consist over a time grid (no actuators).
@@ -131,6 +185,10 @@ class TrackExcitation:
         s, v = distance(V, t)
         w, wd = self.at_distance(s, v)
         return np.concatenate([w.reshape(-1, t.size), wd.reshape(-1, t.size)])
+
+
+_POWERS = np.array([3.0, 2.0, 1.0, 0.0])
+_DPOWERS = np.array([3.0, 2.0, 1.0])
 
 
 def distance(V, t):
