@@ -35,6 +35,27 @@ def test_linearisation_is_the_linear_model(n_cars, gyroscopic):
         assert np.abs(lin.B[:, cols] - ss.B).max() <= RTOL * np.abs(ss.B).max()
 
 
+@pytest.mark.parametrize("gyroscopic", ["complete", "report", "none"])
+def test_solver_path_equals_the_per_wheel_evaluation(gyroscopic):
+    # the solvers' evaluation sums the two wheels by hand (constant conicity) and applies the
+    # kinematic rows to [x; u] directly; the outputs' evaluation keeps every wheel: equal to
+    # round-off at random states, track inputs and a curve, one column and several
+    lat = articss.lateral_model(articss.articulated(3), gyroscopic=gyroscopic)
+    core = nonlinear_model(lat).core
+    rng = np.random.default_rng(3)
+    x = rng.uniform(-2e-3, 2e-3, (core.n_states, 6))
+    u = rng.uniform(-1e-3, 1e-3, (core.n_inputs, 6))
+    V = np.linspace(30.0, 90.0, 6)
+    for kappa, cant in ((0.0, 0.0), (1 / 1500, 0.12)):
+        full = core.evaluate(x, u, V, kappa, cant, full=True).xdot
+        fast = core.rhs(x, u, V, kappa, cant)
+        one = np.concatenate([core.rhs(x[:, k:k + 1], u[:, k:k + 1], V[k:k + 1], kappa, cant)
+                              for k in range(6)], axis=1)
+        scale = np.abs(full).max(axis=1, keepdims=True)
+        assert np.all(np.abs(fast - full) <= 1e-12 * scale)
+        assert np.all(np.abs(one - full) <= 1e-12 * scale)
+
+
 def test_track_columns_are_the_linear_track_inputs():
     lat = articss.lateral_model(articss.articulated(3))
     nl = nonlinear_model(lat)

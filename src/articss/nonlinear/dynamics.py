@@ -124,6 +124,25 @@ class ConsistDynamics:
         self.force_op = RowOperator(sp.hstack([-suspension.F.T, wheelrail.Ry.T, wheelrail.Ryaw.T,
                                                wheelrail.Rrel.T]).tocsr()[:n])
         self.sy_op = RowOperator(-suspension.F.T.tocsr()[self.iy])
+        # the same kinematic rows acting on the stacked [x; u] directly (displacement rows,
+        # then the same rows on the rates): one product per evaluation, no assembly of X
+        nk = self.kin_op.shape[0]
+        n_st = self.n_states
+        tr = n_st + np.arange(2 * nws)                     # y_track, crosslevel inputs
+        disp_cols = np.concatenate([np.arange(n), tr])
+        rate_cols = np.concatenate([n + np.arange(n), tr + 3 * nws])
+        ko = self.kin_op
+        self._nk = nk
+        self.kin_xu = RowOperator(sp.csr_matrix(
+            (np.concatenate([ko.data, ko.data]),
+             (np.concatenate([ko.row, ko.row + nk]),
+              np.concatenate([disp_cols[ko.col], rate_cols[ko.col]]))),
+            shape=(2 * nk, n_st + self.n_inputs)))
+        # the primary roll moment on each wheelset and the suspension's lateral force on it,
+        # both linear in the element forces: one operator
+        roll = sp.csr_matrix((-suspension.roll_coef, (suspension.roll_ws, suspension.roll_el)),
+                             shape=(nws, ne))
+        self.ws_op = RowOperator(sp.vstack([roll, -suspension.F.T.tocsr()[self.iy]]).tocsr())
         self.state_labels = (tuple(lateral.dof_labels) + tuple(f"{d}_dot" for d in
                                                                 lateral.dof_labels)
                              + tuple(f"{s}.damper_stroke" for s in suspension.series_names))
@@ -203,17 +222,15 @@ class ConsistDynamics:
         -------
         Evaluation
         """
-        n, nws, ne = self.n_dof, self.n_ws, self._ne
+        n, nws, ne, nk = self.n_dof, self.n_ws, self._ne, self._nk
         m = x.shape[1]
-        q, qd, z = x[:n], x[n:2 * n], x[2 * n:]
+        qd, z = x[n:2 * n], x[2 * n:]
         tr, trd, act = self.split_inputs(u)
-        XX = np.concatenate([np.concatenate([q, tr[0], tr[1]]),
-                             np.concatenate([qd, trd[0], trd[1]])], axis=1)
-        KK = self.kin_op @ XX
-        d, v = KK[:ne, :m], KK[:ne, m:]
-        y_d = KK[ne:ne + nws, m:]
-        yaw, yaw_d = KK[ne + nws:ne + 2 * nws, :m], KK[ne + nws:ne + 2 * nws, m:]
-        rel, rel_d = KK[ne + 2 * nws:, :m], KK[ne + 2 * nws:, m:]
+        KK = self.kin_xu @ np.concatenate([x, u])
+        d, v = KK[:ne], KK[nk:nk + ne]
+        y_d = KK[nk + ne:nk + ne + nws]
+        yaw, yaw_d = KK[ne + nws:ne + 2 * nws], KK[nk + ne + nws:nk + ne + 2 * nws]
+        rel, rel_d = KK[ne + 2 * nws:nk], KK[nk + ne + 2 * nws:]
         wr, susp = self.wr, self.susp
         kin = wr.kinematics(rel, rel_d, tr[1], trd[1], tr[2], trd[2])
         accel = None
@@ -228,8 +245,8 @@ class ConsistDynamics:
             susp.correct_roll(d, v, kin.phi_rel - wr.g_a * rel,
                               kin.phi_d - trd[1] - wr.g_a * rel_d)
         f, fd, zdot = susp.forces(d, v, z)
-        m_p = susp.primary_roll_moment(f, nws)
-        s_y = self.sy_op @ f
+        ws_f = self.ws_op @ f
+        m_p, s_y = ws_f[:nws], ws_f[nws:]
         rel_force = 0.0
         if table:
             rel_force = susp.roll_terms(f, kin.slope - wr.g_a, nws)

@@ -423,6 +423,11 @@ class Suspension:
         return out
 
 
+# largest operator (rows times columns) applied dense to one column: below it one
+# matrix-vector product is cheaper than the three calls of the sparse gather-and-bincount
+_DENSE_SIZE = 12_000
+
+
 class RowOperator:
     """A sparse matrix applied to column arrays, without scipy's per-call overhead for a few
     columns (the solvers' case: ``bincount`` over the stored entries, ~4 us instead of ~12).
@@ -443,6 +448,9 @@ class RowOperator:
         self.shape = coo.shape
         self.row, self.col, self.data = coo.row, coo.col, coo.data
         self._idx: dict[int, np.ndarray] = {}  # bincount bins for k columns
+        # a small operator is faster dense for one column (one BLAS call)
+        self.dense = (self.csr.toarray() if coo.shape[0] * coo.shape[1] <= _DENSE_SIZE
+                      else None)
 
     def __matmul__(self, x):
         k = x.shape[1]
@@ -450,6 +458,8 @@ class RowOperator:
             return self.csr @ x
         nr = self.shape[0]
         if k == 1:
+            if self.dense is not None:
+                return self.dense @ x
             return np.bincount(self.row, self.data * x[self.col, 0], minlength=nr)[:, None]
         idx = self._idx.get(k)
         if idx is None:

@@ -423,6 +423,11 @@ class WheelRail:
         # constant-conicity terms, per wheelset (n_ws, 1)
         self._lin = {"dlt_a": p["delta"] / p["a"], "lam_r0": p["conicity"] / p["r0"],
                      "half": 0.5 * p["w_app"], "arm": np.stack([p["a"], p["a"]])}
+        # the two wheels' sums of :meth:`_linear_sums`
+        half = self._lin["half"]
+        self._lin.update({"m2n": -2.0 * half, "2f11": 2.0 * p["f11"], "2f12": 2.0 * p["f12"],
+                          "2f22": 2.0 * p["f22"], "m2af33": -2.0 * p["a"] * p["f33"],
+                          "2and0": 2.0 * p["a"] * half * p["delta0"]})
 
     # ------------------------------------------------------------------ kinematics
     def kinematics(self, rel, rel_d, cl, cl_d, gauge, gauge_d) -> Kinematics:
@@ -494,8 +499,10 @@ class WheelRail:
             ``climb_r`` (contact beyond the flange's steepest point), ``lift``.
         """
         om = V / self.r0                        # wheel spin (rad/s), the nominal rolling
-        yaw_abs_d = yaw_d + kappa * V           # the wheelset follows the curve
+        yaw_abs_d = yaw_d + kappa * V if kappa else yaw_d   # the wheelset follows the curve
         table = self.geometry is not None
+        if not (full or table):
+            return self._linear_sums(kin, y_d, yaw, yaw_abs_d, V, om)
         if table:
             w = self.wheels_table(kin, y_d, yaw, yaw_abs_d, V, om, m_primary, s_susp)
             sin_t, cos_t = np.sin(w["theta"]), np.cos(w["theta"])
@@ -540,6 +547,32 @@ class WheelRail:
                   "climb_r": climb[1],
                   "lift": w["lift"] | (q_out <= 0).any(axis=0)}
         return fy, mz, roll, wheels
+
+    def _linear_sums(self, kin, y_d, yaw, yaw_abs_d, V, om):
+        """:meth:`forces` of the constant-conicity contact without the per-wheel quantities.
+
+        The two wheels of :meth:`wheels_linear` summed by hand (the same small-angle
+        expressions; the wheels differ only in the sign ``s`` of their terms): a third of the
+        numpy calls of the per-wheel form, for the solvers' evaluations. Equal to it to
+        round-off (``tests/nonlinear/test_model.py``).
+        """
+        p, c = self.p, self._lin
+        yv = yaw_abs_d / V
+        eta = (y_d + p["r0"] * kin.phi_d) / V - yaw
+        dr = c["dlt_a"] * kin.rel                 # (dw_left - dw_right) / 2
+        spin = yv - dr / p["r0"]                  # mean spin creepage of the two wheels
+        # lateral: normal forces -s N theta and creep forces; yaw: longitudinal creep forces
+        # -s a F_x, spin moments, and the gravitational stiffness yaw a N sin(delta_w)
+        fy = c["m2n"] * (dr + kin.phi_rel + kin.cl) - c["2f11"] * eta - c["2f12"] * spin
+        mz = (c["m2af33"] * (c["lam_r0"] * kin.rel + p["a"] * yv) + c["2f12"] * eta
+              - c["2f22"] * spin + c["2and0"] * yaw)
+        roll = None
+        if self.gyroscopic != "none":
+            i_om = p["i_wy"] * om
+            mz = mz - i_om * kin.phi_d
+            if self.gyroscopic == "complete":
+                roll = i_om * yaw_abs_d * kin.slope
+        return fy, mz, roll, None
 
     def vertical(self, arm_l, arm_r, m_primary, s_susp):
         """Vertical wheel loads from the static axle load and the wheelset's roll balance.
