@@ -83,24 +83,27 @@ class TrackExcitation:
         # points, where the per-call overhead is the cost)
         rows = [i for i, g in enumerate(self.given) if g]
         table = np.ascontiguousarray(self.coef[:, rows, :].transpose(2, 0, 1))
-        # the first position of the padding interval relative to each wheelset (m), and as
-        # a number of intervals
+        # the position on the grid (in intervals, from the first padding one) of each
+        # wheelset when the leading one is at the start
         off = (self.start - self.x0 + self.dx) - np.asarray(self.positions, float)
-        object.__setattr__(self, "_given", (rows, table, off, off / self.dx))
+        object.__setattr__(self, "_given", (rows, table.reshape(table.shape[0], -1),
+                                            off / self.dx, float(table.shape[0] - 1)))
 
     def _local(self, s, V):
         """The given signals and their rates, ``(n_ws, m, n_given)`` each."""
-        rows, table, off, off_u = self._given
+        _, table, off_u, top = self._given
         s = np.asarray(s, float)
+        # the interval of every wheelset, clamped to the padding (zero) intervals outside the
+        # profile, in floating point (integer arithmetic costs casts per call)
         u = off_u[:, None] + s[None, :] * (1.0 / self.dx)
-        j = u.astype(np.intp)
-        np.clip(j, 0, table.shape[0] - 1, out=j)
-        h = (off[:, None] + s[None, :]) - self.dx * j      # offset in the interval (m)
-        c = table[j]                                         # (n_ws, m, 4, n_given)
+        j = np.floor(u)
+        np.maximum(j, 0.0, out=j)
+        np.minimum(j, top, out=j)
+        h = (u - j) * self.dx                                # offset in the interval (m)
+        c = table[j.astype(np.intp)].reshape(h.shape + (4, -1))   # (n_ws, m, 4, n_given)
         hp = h[..., None] ** _POWERS                         # h^3, h^2, h, 1
-        dp = hp[..., 1:] * _DPOWERS                          # 3 h^2, 2 h, 1
         w = np.matmul(hp[..., None, :], c)[..., 0, :]
-        wd = np.matmul(dp[..., None, :], c[..., :3, :])[..., 0, :]
+        wd = np.matmul((hp[..., 1:] * _DPOWERS)[..., None, :], c[..., :3, :])[..., 0, :]
         wd *= np.asarray(V, float).reshape(1, -1, 1)
         return w, wd
 
