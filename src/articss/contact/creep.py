@@ -286,9 +286,11 @@ def creep_kernel(law, xi, eta, phi_per_m, normal_force_n, a_m, b_m, mu, kalker, 
     k, g_mod = kalker, shear_modulus_pa
     sx, sy, phi, n, a, b, mu0 = xi, eta, phi_per_m, normal_force_n, a_m, b_m, mu
     c = np.sqrt(a * b)
-    lin_x = -g_mod * c**2 * k.c11 * sx
-    lin_y = -g_mod * c**2 * k.c22 * sy - g_mod * c**3 * k.c23 * phi
-    lin_mz = g_mod * c**3 * k.c23 * sy - g_mod * c**4 * k.c33 * phi
+    gc2 = g_mod * (c * c)
+    gc3 = gc2 * c
+    lin_x = -gc2 * k.c11 * sx
+    lin_y = -gc2 * k.c22 * sy - gc3 * k.c23 * phi
+    lin_mz = gc3 * (k.c23 * sy - c * k.c33 * phi)
     if law == "linear":
         return lin_x, lin_y, lin_mz
     ratio = _she_ratio(np.hypot(lin_x, lin_y) / (mu0 * n))
@@ -303,8 +305,7 @@ def _she_ratio(beta):
     """``F_saturated / F_linear`` of Johnson-Vermeulen's cubic, 1 at ``beta = 0``."""
     beta = np.asarray(beta, dtype=float)
     cubic = 1 - beta / 3 + beta**2 / 27
-    with np.errstate(divide="ignore"):
-        return np.where(beta < 3, cubic, 1.0 / np.maximum(beta, 3.0))
+    return np.where(beta < 3, cubic, 1.0 / np.maximum(beta, 3.0))   # never divides by 0
 
 
 def _polach(sx, sy, phi, n, a, b, mu0, k, g_mod, params, speed):

@@ -504,9 +504,8 @@ class WheelRail:
         if not (full or table):
             return self._linear_sums(kin, y_d, yaw, yaw_abs_d, V, om)
         if table:
-            w = self.wheels_table(kin, y_d, yaw, yaw_abs_d, V, om, m_primary, s_susp)
-            sin_t, cos_t = np.sin(w["theta"]), np.cos(w["theta"])
-            sin_dw = np.sin(w["dw"])
+            w = self.wheels_table(kin, y_d, yaw, yaw_abs_d, V, om, m_primary, s_susp, full)
+            sin_t, cos_t, sin_dw = w["sin_t"], w["cos_t"], w["sin_dw"]
         else:
             w = self.wheels_linear(kin, y_d, yaw, yaw_abs_d, V)
             sin_t, cos_t, sin_dw = w["theta"], 1.0, w["dw"]
@@ -635,7 +634,8 @@ class WheelRail:
         return {"n": n, "theta": theta, "dw": dw, "fx": fx, "fy": fl, "mz": mz,
                 "arm": c["arm"], "ratio": ratio, "lift": np.zeros(rel.shape, bool)}
 
-    def wheels_table(self, kin, y_d, yaw, yaw_abs_d, V, om, m_primary, s_susp) -> dict:
+    def wheels_table(self, kin, y_d, yaw, yaw_abs_d, V, om, m_primary, s_susp,
+                     full: bool = True) -> dict:
         """Per-wheel forces from the contact table, the normal loads and the creep law.
 
         Parameters
@@ -648,11 +648,14 @@ class WheelRail:
             Speed (m/s) and wheel spin (rad/s).
         m_primary, s_susp : numpy.ndarray
             Primary roll moment and suspension lateral force on each wheelset.
+        full : bool
+            Also ``ratio`` (the outputs' and events' evaluations; the solvers' do without).
 
         Returns
         -------
         dict
-            As :meth:`wheels_linear`.
+            As :meth:`wheels_linear`, with ``sin_t``, ``cos_t`` and ``sin_dw`` (the sines and
+            cosine of the angles).
         """
         g = self.geometry
         v = kin.geo["vals"]
@@ -661,13 +664,15 @@ class WheelRail:
         arm = v[iq["arm"]] - _SIDE * kin.geo["ys"]          # contact point from the wheelset
         # angles to the horizontal: the table's are to the track plane (with the wheelset's
         # roll when it was solved with roll=True)
-        theta = v[iq["delta"]] + (0.0 if g.roll_table else kin.phi_rel) + _SIDE * kin.cl
+        theta = (v[iq["delta"]] if g.roll_table else v[iq["delta"]] + kin.phi_rel) \
+            + _SIDE * kin.cl
         dw = theta - _SIDE * (kin.phi_rel + kin.cl)           # to the wheelset axle
         sin_t, cos_t = np.sin(theta), np.cos(theta)
+        sin_dw = np.sin(dw)
         r0 = self.r0
         eta = ((y_d + r * kin.phi_d) / V - yaw) / cos_t
         xi = 1.0 - r / r0 - _SIDE * arm * yaw_abs_d / V
-        spin = (yaw_abs_d * cos_t - _SIDE * om * np.sin(dw)) / V
+        spin = (yaw_abs_d * cos_t - _SIDE * om * sin_dw) / V
         z_bal = np.stack(self.vertical(arm[0], arm[1], m_primary, s_susp))
         lift = (z_bal <= 0).any(axis=0)
         z = np.maximum(z_bal, 1e-3 * 0.5 * self.axle)   # a lifted wheel: the run stops
@@ -684,12 +689,17 @@ class WheelRail:
         # the load, much of it in flange contact): F/N from Kalker's linear law at
         # N = Z / cos(theta), bounded by mu (the saturated value), then the chosen law at N
         n = z / np.maximum(cos_t, 0.1)
-        share = np.minimum(np.maximum(creep(n, "linear")[1] / n, -self.mu), self.mu)
+        # Kalker's lateral force alone (creep_kernel's lin_y: -G c^2 (C22 eta + c C23 spin),
+        # c = sqrt(a b) of the ellipse at this load)
+        c1 = np.sqrt(v[iq["a_ref"]] * v[iq["b_ref"]]) * np.cbrt(n / v[iq["n_ref"]])
+        lin_y = (-self.g_mod * (c1 * c1)) * (v[iq["c22"]] * eta + c1 * v[iq["c23"]] * spin)
+        share = np.minimum(np.maximum(lin_y / n, -self.mu), self.mu)
         n = z / np.maximum(cos_t + _SIDE * share * sin_t, 0.1)
         fx, fl, mz = creep(n, self.law)
-        ratio = (np.hypot(fx, fl) / n).max(axis=0) / self.mu
+        ratio = (np.hypot(fx, fl) / n).max(axis=0) / self.mu if full else None
         return {"n": n, "theta": theta, "dw": dw, "fx": fx, "fy": fl, "mz": mz, "arm": arm,
-                "ratio": ratio, "lift": lift, "z": z_bal}
+                "ratio": ratio, "lift": lift, "z": z_bal, "sin_t": sin_t, "cos_t": cos_t,
+                "sin_dw": sin_dw}
 
 
 _IQ = {q: i for i, q in enumerate(_Q)}
