@@ -15,13 +15,23 @@ The ramp-down cases (``articss.nonlinear.ramp_down``: S1002/60E1/40, Kalker's li
 critical speed found, and for one car the same ramp through ``ct.input_output_response``
 (speed as a function of time, no track) as the baseline; ``--ramp-only`` runs only them.
 
+With ``--previous COMMIT`` every random-track case also runs on the sources of that commit
+(``git archive`` into a temporary directory, a subprocess of the same interpreter, one
+process after the other): its CPU time, the ratio to the current code's, and the agreement of
+the two runs' outputs (largest difference over the largest value of any output). The speed-up
+of the right-hand side (docs/nonlinear.md, "Speed") was measured so against 66cf8f4, the
+implementation before it.
+
     python benchmarks/bench_nonlinear.py [--quick] [--duration 10] [--skip-baseline]
-                                         [--ramp-only]
+                                         [--ramp-only] [--previous COMMIT] [--cases 1,2]
 """
 
 from __future__ import annotations
 
+import os
+import subprocess
 import sys
+import tempfile
 import time
 
 import control as ct
@@ -95,7 +105,60 @@ def agreement(run, resp):
     return out
 
 
-def case(label, n_cars, contact, law, kmh, duration, rtol, do_baseline=True):
+# one run of simulate on another tree's sources: CPU time and outputs to a .npz
+_PREVIOUS_RUN = """
+import sys, time, numpy as np
+sys.path[:0] = [sys.argv[1], sys.argv[2]]
+import articss
+from articss.nonlinear import nonlinear_model, simulate
+from articss.parallel import blas_limits
+from bench_nonlinear import track
+n_cars, contact, law = int(sys.argv[3]), sys.argv[4] or None, sys.argv[5]
+kmh, duration, rtol = (float(a) for a in sys.argv[6:9])
+model = nonlinear_model(articss.articulated(n_cars), contact, creep_law=law)
+ex = track(model, kmh / 3.6, duration)
+with blas_limits():
+    cpu = time.process_time()
+    run = simulate(model, duration, V=kmh / 3.6, track=ex, rtol=rtol)
+    cpu = time.process_time() - cpu
+np.savez(sys.argv[9], cpu=cpu, y=np.asarray(run.outputs), evaluations=run.stats.evaluations)
+"""
+
+
+def previous_tree(commit):
+    """The sources of ``commit`` (git archive) in a temporary directory, or None."""
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    tmp = tempfile.mkdtemp(prefix="articss-previous-")
+    try:
+        tar = subprocess.run(["git", "-C", repo, "archive", commit, "src"], check=True,
+                             capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
+    except (subprocess.CalledProcessError, OSError) as exc:
+        print(f"--previous {commit}: cannot read its sources ({exc}); skipped")
+        return None
+    return os.path.join(tmp, "src")
+
+
+def previous_case(src, n_cars, contact, law, kmh, duration, rtol, run, cpu):
+    """The same case on the previous sources: CPU ratio and the outputs' agreement."""
+    out = os.path.join(os.path.dirname(src), f"run_{n_cars}_{kmh:g}.npz")
+    here = os.path.dirname(os.path.abspath(__file__))
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    subprocess.run([sys.executable, "-c", _PREVIOUS_RUN, src, here, str(n_cars),
+                    contact or "", law, str(kmh), str(duration), str(rtol), out], check=True,
+                   env=env)
+    prev = np.load(out)
+    a, b = np.asarray(run.outputs), prev["y"]
+    m = min(a.shape[1], b.shape[1])
+    scale = np.maximum(np.abs(b[:, :m]).max(axis=1), 1e-30)
+    agree = float((np.abs(a[:, :m] - b[:, :m]).max(axis=1) / scale).max())
+    print(f"    previous implementation: CPU {float(prev['cpu']):.2f} s "
+          f"({int(prev['evaluations'])} evaluations), this one {cpu:.2f} s: ratio "
+          f"{float(prev['cpu']) / cpu:.2f}x; outputs agree to {agree:.1e} of their largest "
+          "value")
+
+
+def case(label, n_cars, contact, law, kmh, duration, rtol, do_baseline=True, previous=None):
     model = nonlinear_model(articss.articulated(n_cars), contact, creep_law=law)
     speed = kmh / 3.6
     ex = track(model, speed, duration)
@@ -118,6 +181,8 @@ def case(label, n_cars, contact, law, kmh, duration, rtol, do_baseline=True):
           f"{st.steps} steps; one evaluation {1e6 * cost:.0f} us CPU ({1e6 * st.rhs_cost_s:.0f} "
           f"us wall at the end); integration {st.wall_time_s:.2f} s + outputs "
           f"{st.output_time_s:.2f} s; {duration / fast_t:.1f}x real time")
+    if previous is not None:
+        previous_case(previous, n_cars, contact, law, kmh, duration, rtol, run, cpu)
     return agree
 
 
@@ -152,6 +217,11 @@ def main(argv=None) -> int:
     p.add_argument("--duration", type=float, default=10.0, help="run length (s)")
     p.add_argument("--skip-baseline", action="store_true", help="articss only")
     p.add_argument("--ramp-only", action="store_true", help="only the ramp-down cases")
+    p.add_argument("--previous", metavar="COMMIT",
+                   help="also run every random-track case on that commit's sources")
+    p.add_argument("--cases", default="1,2,3,4,5,6,7",
+                   help="cases to run: 1-5 the random-track ones, 6-7 the ramp-downs (1 and "
+                        "10 cars), in the order printed")
     args = p.parse_args(argv)
     print(machine())
     rtol = 1e-4
@@ -163,19 +233,24 @@ def main(argv=None) -> int:
         print("agreement", "OK" if not bad else f"FAILED ({max(agree):.2e} > {TOLERANCE:g})")
         return 1 if bad else 0
     T, base = args.duration, not args.skip_baseline
+    chosen = {int(c) for c in args.cases.split(",") if c.strip()}
     if args.ramp_only:
+        chosen = {6, 7}
+    prev = previous_tree(args.previous) if args.previous and chosen & {1, 2, 3, 4, 5} \
+        else None
+    cases = [("10 cars, constant conicity", 10, None, "linear", 300.0, base),
+             ("1 car, constant conicity", 1, None, "linear", 300.0, base),
+             ("10 cars, S1002/60E1/40, Polach", 10, "S1002/60E1/40", "polach", 160.0, base),
+             ("1 car, S1002/60E1/40, Polach", 1, "S1002/60E1/40", "polach", 160.0, base),
+             ("10 cars, S1002/60E1/40, Polach, hunting", 10, "S1002/60E1/40", "polach", 300.0,
+              False)]
+    for k, (label, n_cars, contact, law, kmh, with_base) in enumerate(cases, start=1):
+        if k in chosen:
+            case(label, n_cars, contact, law, kmh, T, rtol, with_base, prev)
+    if 6 in chosen:
         ramp_case(1, base)
+    if 7 in chosen:
         ramp_case(10, False)
-        return 0
-    case("10 cars, constant conicity", 10, None, "linear", 300.0, T, rtol, base)
-    case("1 car, constant conicity", 1, None, "linear", 300.0, T, rtol, base)
-    case("10 cars, S1002/60E1/40, Polach", 10, "S1002/60E1/40", "polach", 160.0, T, rtol,
-         base)
-    case("1 car, S1002/60E1/40, Polach", 1, "S1002/60E1/40", "polach", 160.0, T, rtol, base)
-    case("10 cars, S1002/60E1/40, Polach, hunting", 10, "S1002/60E1/40", "polach", 300.0, T,
-         rtol, False)
-    ramp_case(1, base)
-    ramp_case(10, False)
     return 0
 
 

@@ -76,6 +76,7 @@ class _Run:
         self._v = None if callable(V) else np.array([float(V)])
         self._u1 = np.zeros((self.dyn.n_inputs, 1))
         self._rows = None if track is None else track.input_rows(self.dyn.n_ws)
+        self._table = self.dyn.wr.geometry is not None    # else no wheel is ever outside
 
     def speed(self, t):
         if self._v is not None:
@@ -123,7 +124,7 @@ class _Run:
             u = self.inputs(t, x)
         ev = self.dyn.evaluate(x, u, v if v.size == m else np.repeat(v, m), self.curvature,
                                self.cant)
-        if ev.outside.any():
+        if self._table and ev.outside.any():
             self.outside = True
         return ev.xdot.reshape(y.shape)
 

@@ -101,9 +101,9 @@ class TrackExcitation:
         np.minimum(j, top, out=j)
         h = (u - j) * self.dx                                # offset in the interval (m)
         c = table[j.astype(np.intp)].reshape(h.shape + (4, -1))   # (n_ws, m, 4, n_given)
-        hp = h[..., None] ** _POWERS                         # h^3, h^2, h, 1
-        w = np.matmul(hp[..., None, :], c)[..., 0, :]
-        wd = np.matmul((hp[..., 1:] * _DPOWERS)[..., None, :], c[..., :3, :])[..., 0, :]
+        # value and slope together: [h^3, h^2, h, 1] and [3 h^2, 2 h, 1, 0] times the cubic
+        both = np.matmul(h[..., None, None] ** _POWERS * _FACTORS, c)   # (n_ws, m, 2, n_g)
+        w, wd = both[..., 0, :], both[..., 1, :]
         wd *= np.asarray(V, float).reshape(1, -1, 1)
         return w, wd
 
@@ -190,8 +190,8 @@ class TrackExcitation:
         return np.concatenate([w.reshape(-1, t.size), wd.reshape(-1, t.size)])
 
 
-_POWERS = np.array([3.0, 2.0, 1.0, 0.0])
-_DPOWERS = np.array([3.0, 2.0, 1.0])
+_POWERS = np.array([[3.0, 2.0, 1.0, 0.0], [2.0, 1.0, 0.0, 0.0]])
+_FACTORS = np.array([[1.0, 1.0, 1.0, 1.0], [3.0, 2.0, 1.0, 0.0]])
 
 
 def distance(V, t):
