@@ -326,9 +326,11 @@ def _polach(sx, sy, phi, n, a, b, mu0, k, g_mod, params, speed):
     force = 2 * n * mu / math.pi * (ka * eps / (1 + (ka * eps) ** 2) + np.arctan(ks * eps))
     kk = 1 + 6.3 * (1 - np.exp(-a / b))
     eps_m = 8 / 3 * g_mod * b * np.sqrt(a * b) * k.c23 * np.abs(sy_c) / (kk * n * mu)
-    delta = (eps_m**2 - 1) / (eps_m**2 + 1)
-    k_m = (np.abs(eps_m) * (delta**3 / 3 - delta**2 / 2 + 1 / 6)
-           - np.sqrt(np.clip(1 - delta**2, 0, None)) ** 3 / 3)
+    e2 = eps_m * eps_m
+    delta = (e2 - 1) / (e2 + 1)
+    d2 = delta * delta
+    root = np.sqrt(np.maximum(1 - d2, 0.0))
+    k_m = np.abs(eps_m) * (d2 * delta / 3 - d2 / 2 + 1 / 6) - root * root * root / 3
     safe_c = np.where(s_c > 0, s_c, 1.0)
     # Polach's spin force, positive with phi in his sign (the creepage's); K_M < 0
     f_spin = np.where(s_c > 0, -9 / 16 * a * n * mu * k_m * kk * phi / safe_c, 0.0)

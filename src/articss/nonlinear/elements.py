@@ -281,6 +281,12 @@ class Suspension:
         n_ws = 1 + max([e.wheelset for e in elements if e.wheelset is not None], default=-1)
         self._roll_op = RowOperator(sp.csr_matrix(
             (self.roll_coef, (self.roll_el, self.roll_ws)), shape=(len(els), max(n_ws, 1))))
+        # roll_terms: -c of each such element with a force row, summed per wheelset
+        sel = np.flatnonzero(self.roll_force)
+        self._roll_force_op = None if sel.size == 0 else (
+            self.roll_ws[sel], self.roll_el[sel], RowOperator(sp.csr_matrix(
+                (-self.roll_coef[sel], (self.roll_ws[sel], np.arange(sel.size))),
+                shape=(max(n_ws, 1), sel.size))))
         # one group per kind with a characteristic: (characteristic, its elements, the plain
         # dampers among them (local positions), the series dampers (local, state positions))
         self.groups = []
@@ -393,13 +399,10 @@ class Suspension:
         numpy.ndarray
             ``(n_ws, m)``, to be applied through the ``rel`` rows.
         """
-        out = np.zeros((n_ws, f.shape[1]))
-        sel = self.roll_force
-        if np.any(sel):
-            np.add.at(out, self.roll_ws[sel], -(self.roll_coef[sel, None]
-                                                * roll_slope[self.roll_ws[sel]]
-                                                * f[self.roll_el[sel]]))
-        return out
+        if self._roll_force_op is None:
+            return np.zeros((n_ws, f.shape[1]))
+        ws, el, op = self._roll_force_op
+        return op @ (roll_slope[ws] * f[el])
 
     def primary_roll_moment(self, f, n_ws: int):
         """Roll moment of the primary suspension on each wheelset (N m), ``-f`` of its
