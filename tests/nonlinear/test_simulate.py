@@ -182,6 +182,32 @@ def test_solver_failures_are_reported_with_time_and_norm(one_car):
     assert np.all(np.isfinite(run.states)) and np.all(np.isfinite(run.outputs))
 
 
+def test_events_of_a_batch_of_steps_are_those_of_every_step(table_car, one_car, monkeypatch):
+    """The wheels of EVENT_BATCH steps are evaluated together and checked in order: the run
+    ends where a check after every step (a batch of one) ends it, with the same events,
+    samples and states (flange climb, the evaluation budget)."""
+    import importlib
+
+    sim = importlib.import_module("articss.nonlinear.simulate")   # the module, not the function
+
+    def runs():
+        climb = simulate(table_car, 1.5, V=30.0, rtol=1e-4,
+                         actuators=lambda t, x: np.array([3.5e5 * min(t / 0.2, 1.0), 0.0]))
+        budget = simulate(one_car[1], 2.0, V=60.0, x0={"truck1_ws1_y": 1e-3},
+                          max_evaluations=300)
+        return climb, budget
+
+    batched = runs()
+    monkeypatch.setattr(sim, "EVENT_BATCH", 1)
+    single = runs()
+    assert batched[0].status == "flange_climb" and batched[1].status == "solver_failure"
+    for a, b in zip(batched, single, strict=True):
+        assert a.status == b.status
+        assert [(e.name, e.time, e.where, e.terminal) for e in a.events] == \
+            [(e.name, e.time, e.where, e.terminal) for e in b.events]
+        assert np.array_equal(a.time, b.time) and np.array_equal(a.states, b.states)
+
+
 def test_beyond_the_table_ends_the_run_with_its_event():
     # a lateral kick that throws the wheelset beyond a table narrowed to +-4 mm
     from articss.contact import contact_geometry, standard_profile

@@ -315,7 +315,7 @@ class _Watch:
         self.creep_max = (0.0, 0.0, "")
 
     def steps(self, pending, events):
-        """Check the steps ``(t_old, t_new, x_new, dense, evaluations)`` in order.
+        """Check the steps ``(t_old, t_new, x_new, dense, evaluations, x_old)`` in order.
 
         Returns the index of the step that ends the run and its stop ``(time, event)``
         (event None: the evaluation budget), or None.
@@ -333,7 +333,7 @@ class _Watch:
             rel = wh["rel"]
             fl_all = np.stack([rel > self.clearance, -rel > self.clearance])
         ratio_all = wh["creep_ratio"]
-        for k, (t_old, t_new, _, _, n_eval) in enumerate(pending):
+        for k, (t_old, t_new, _, _, n_eval, _) in enumerate(pending):
             yq, q = yq_all[:, :, k], q_all[:, :, k]
             stop = None
             # wheel lift: a vertical load at or below zero; its time by linear interpolation
@@ -435,25 +435,26 @@ def _integrate(solver, run: _Run, model, times, x_start, climb_distance, budget)
                     t_samples.append(times[k_next])
                     x_samples.append(dense(times[k_next]))
                     k_next += 1
-                pending.append((t_old, t_new, x_new, dense, run.evaluations))
+                pending.append((t_old, t_new, x_new, dense, run.evaluations, x_old))
                 t_old, x_old = t_new, x_new
         if pending and (final is not None or len(pending) >= EVENT_BATCH
                         or solver.status != "running"):
             hit = watch.steps(pending, events)
             if hit is not None:
                 k, (ts, event) = hit
-                t_old, x_old = pending[k][1], pending[k][2]
-                dense = pending[k][3]
+                t_step, x_step, dense = pending[k][1], pending[k][2], pending[k][3]
+                # as if the run had stopped right after step k
+                t_old, x_old = pending[k][0], pending[k][5]
                 if event is None:     # the budget, spent at the end of step k
-                    while t_samples and t_samples[-1] > t_old:
+                    while t_samples and t_samples[-1] > t_step:
                         t_samples.pop()
                         x_samples.pop()
-                    events.append(_failure(t_old, x_old, f"the budget of {budget} "
-                                                         "right-hand-side evaluations is "
-                                                         "spent"))
+                    events.append(_failure(t_step, x_step, f"the budget of {budget} "
+                                                           "right-hand-side evaluations is "
+                                                           "spent"))
                     status = "solver_failure"
                 else:
-                    ts = min(max(ts, pending[k][0]), t_old)
+                    ts = min(max(ts, t_old), t_step)
                     while t_samples and t_samples[-1] > ts:
                         t_samples.pop()
                         x_samples.pop()
