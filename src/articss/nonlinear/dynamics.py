@@ -123,7 +123,6 @@ class ConsistDynamics:
         # the wheel-rail forces (lateral, yaw, and forces acting through the relative rows)
         self.force_op = RowOperator(sp.hstack([-suspension.F.T, wheelrail.Ry.T, wheelrail.Ryaw.T,
                                                wheelrail.Rrel.T]).tocsr()[:n])
-        self.sy_op = RowOperator(-suspension.F.T.tocsr()[self.iy])
         # the same kinematic rows acting on the stacked [x; u] directly (displacement rows,
         # then the same rows on the rates): one product per evaluation, no assembly of X
         nk = self.kin_op.shape[0]

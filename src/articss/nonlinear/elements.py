@@ -404,27 +404,6 @@ class Suspension:
         ws, el, op = self._roll_force_op
         return op @ (roll_slope[ws] * f[el])
 
-    def primary_roll_moment(self, f, n_ws: int):
-        """Roll moment of the primary suspension on each wheelset (N m), ``-f`` of its
-        roll elements (for the quasi-static load transfer).
-
-        Parameters
-        ----------
-        f : numpy.ndarray
-            Element forces, ``(n_el, m)``.
-        n_ws : int
-            Number of wheelsets.
-
-        Returns
-        -------
-        numpy.ndarray
-            ``(n_ws, m)``.
-        """
-        out = np.zeros((n_ws, f.shape[1]))
-        if self.roll_el.size:
-            np.add.at(out, self.roll_ws, -self.roll_coef[:, None] * f[self.roll_el])
-        return out
-
 
 # largest operator (rows times columns) applied dense to one column: below it one
 # matrix-vector product is cheaper than the three calls of the sparse gather-and-bincount
