@@ -286,9 +286,11 @@ def creep_kernel(law, xi, eta, phi_per_m, normal_force_n, a_m, b_m, mu, kalker, 
     k, g_mod = kalker, shear_modulus_pa
     sx, sy, phi, n, a, b, mu0 = xi, eta, phi_per_m, normal_force_n, a_m, b_m, mu
     c = np.sqrt(a * b)
-    lin_x = -g_mod * c**2 * k.c11 * sx
-    lin_y = -g_mod * c**2 * k.c22 * sy - g_mod * c**3 * k.c23 * phi
-    lin_mz = g_mod * c**3 * k.c23 * sy - g_mod * c**4 * k.c33 * phi
+    gc2 = g_mod * (c * c)
+    gc3 = gc2 * c
+    lin_x = -gc2 * k.c11 * sx
+    lin_y = -gc2 * k.c22 * sy - gc3 * k.c23 * phi
+    lin_mz = gc3 * (k.c23 * sy - c * k.c33 * phi)
     if law == "linear":
         return lin_x, lin_y, lin_mz
     ratio = _she_ratio(np.hypot(lin_x, lin_y) / (mu0 * n))
@@ -303,8 +305,7 @@ def _she_ratio(beta):
     """``F_saturated / F_linear`` of Johnson-Vermeulen's cubic, 1 at ``beta = 0``."""
     beta = np.asarray(beta, dtype=float)
     cubic = 1 - beta / 3 + beta**2 / 27
-    with np.errstate(divide="ignore"):
-        return np.where(beta < 3, cubic, 1.0 / np.maximum(beta, 3.0))
+    return np.where(beta < 3, cubic, 1.0 / np.maximum(beta, 3.0))   # never divides by 0
 
 
 def _polach(sx, sy, phi, n, a, b, mu0, k, g_mod, params, speed):
@@ -325,9 +326,11 @@ def _polach(sx, sy, phi, n, a, b, mu0, k, g_mod, params, speed):
     force = 2 * n * mu / math.pi * (ka * eps / (1 + (ka * eps) ** 2) + np.arctan(ks * eps))
     kk = 1 + 6.3 * (1 - np.exp(-a / b))
     eps_m = 8 / 3 * g_mod * b * np.sqrt(a * b) * k.c23 * np.abs(sy_c) / (kk * n * mu)
-    delta = (eps_m**2 - 1) / (eps_m**2 + 1)
-    k_m = (np.abs(eps_m) * (delta**3 / 3 - delta**2 / 2 + 1 / 6)
-           - np.sqrt(np.clip(1 - delta**2, 0, None)) ** 3 / 3)
+    e2 = eps_m * eps_m
+    delta = (e2 - 1) / (e2 + 1)
+    d2 = delta * delta
+    root = np.sqrt(np.maximum(1 - d2, 0.0))
+    k_m = np.abs(eps_m) * (d2 * delta / 3 - d2 / 2 + 1 / 6) - root * root * root / 3
     safe_c = np.where(s_c > 0, s_c, 1.0)
     # Polach's spin force, positive with phi in his sign (the creepage's); K_M < 0
     f_spin = np.where(s_c > 0, -9 / 16 * a * n * mu * k_m * kk * phi / safe_c, 0.0)

@@ -281,6 +281,12 @@ class Suspension:
         n_ws = 1 + max([e.wheelset for e in elements if e.wheelset is not None], default=-1)
         self._roll_op = RowOperator(sp.csr_matrix(
             (self.roll_coef, (self.roll_el, self.roll_ws)), shape=(len(els), max(n_ws, 1))))
+        # roll_terms: -c of each such element with a force row, summed per wheelset
+        sel = np.flatnonzero(self.roll_force)
+        self._roll_force_op = None if sel.size == 0 else (
+            self.roll_ws[sel], self.roll_el[sel], RowOperator(sp.csr_matrix(
+                (-self.roll_coef[sel], (self.roll_ws[sel], np.arange(sel.size))),
+                shape=(max(n_ws, 1), sel.size))))
         # one group per kind with a characteristic: (characteristic, its elements, the plain
         # dampers among them (local positions), the series dampers (local, state positions))
         self.groups = []
@@ -393,34 +399,15 @@ class Suspension:
         numpy.ndarray
             ``(n_ws, m)``, to be applied through the ``rel`` rows.
         """
-        out = np.zeros((n_ws, f.shape[1]))
-        sel = self.roll_force
-        if np.any(sel):
-            np.add.at(out, self.roll_ws[sel], -(self.roll_coef[sel, None]
-                                                * roll_slope[self.roll_ws[sel]]
-                                                * f[self.roll_el[sel]]))
-        return out
+        if self._roll_force_op is None:
+            return np.zeros((n_ws, f.shape[1]))
+        ws, el, op = self._roll_force_op
+        return op @ (roll_slope[ws] * f[el])
 
-    def primary_roll_moment(self, f, n_ws: int):
-        """Roll moment of the primary suspension on each wheelset (N m), ``-f`` of its
-        roll elements (for the quasi-static load transfer).
 
-        Parameters
-        ----------
-        f : numpy.ndarray
-            Element forces, ``(n_el, m)``.
-        n_ws : int
-            Number of wheelsets.
-
-        Returns
-        -------
-        numpy.ndarray
-            ``(n_ws, m)``.
-        """
-        out = np.zeros((n_ws, f.shape[1]))
-        if self.roll_el.size:
-            np.add.at(out, self.roll_ws, -self.roll_coef[:, None] * f[self.roll_el])
-        return out
+# largest operator (rows times columns) applied dense to one column: below it one
+# matrix-vector product is cheaper than the three calls of the sparse gather-and-bincount
+_DENSE_SIZE = 12_000
 
 
 class RowOperator:
@@ -443,6 +430,9 @@ class RowOperator:
         self.shape = coo.shape
         self.row, self.col, self.data = coo.row, coo.col, coo.data
         self._idx: dict[int, np.ndarray] = {}  # bincount bins for k columns
+        # a small operator is faster dense for one column (one BLAS call)
+        self.dense = (self.csr.toarray() if coo.shape[0] * coo.shape[1] <= _DENSE_SIZE
+                      else None)
 
     def __matmul__(self, x):
         k = x.shape[1]
@@ -450,6 +440,8 @@ class RowOperator:
             return self.csr @ x
         nr = self.shape[0]
         if k == 1:
+            if self.dense is not None:
+                return self.dense @ x
             return np.bincount(self.row, self.data * x[self.col, 0], minlength=nr)[:, None]
         idx = self._idx.get(k)
         if idx is None:
