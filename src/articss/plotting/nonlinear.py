@@ -293,12 +293,13 @@ def plot_nonlinear_designs(result, title=None):
     bars(a2, [r.ride_linear_rms for r in result.rows], -0.2, "linearised plant", "C0")
     bars(a2, [r.ride_nonlinear_rms for r in result.rows], 0.2,
          f"nonlinear, |u| <= {result.u_max:g} N m", "C1")
-    a2.set_ylabel(f"worst-car floor lateral acc. RMS [m/s²] at "
-                  f"{result.ride_speed * 3.6:.0f} km/h")
+    a2.set_ylabel(f"worst-car floor lat. acc. RMS [m/s²], {result.ride_speed * 3.6:.0f} km/h")
     for a in (a1, a2):
         a.set_xticks(x, labels)
         a.set_xlabel("design")
-        a.legend(fontsize="small")
+        # headroom above the tallest bar, so that the legend hides none
+        a.set_ylim(0.0, 1.3 * max(a.get_ylim()[1], 1e-12))
+        a.legend(fontsize="small", loc="upper center", ncols=1)
         a.grid(True, axis="y", alpha=0.3)
     if title:
         fig.suptitle(title)
