@@ -41,16 +41,14 @@ from ..contact import (
 )
 from ..contact.creep import LAWS, PolachParameters, creep_kernel
 from ..contact.kalker import DEFAULT_POISSON, DEFAULT_SHEAR_MODULUS_PA
+from ..contact.wheelset import DEFAULT_MU, nadal_limit
 from .elements import rows_matrix
 
 __all__ = ["ContactRangeError", "WheelLiftError", "TableGeometry", "WheelRail",
            "contact_table", "nadal_limit", "DEFAULT_MU", "DEFAULT_SMOOTHING_MM",
            "LINEAR_FLANGE_ANGLE"]
 
-#: Friction coefficient of the wheel-rail contact by default (-): dry rail, the value
-#: EN 14363's Nadal limit of 0.8 is usually derived with for a 60 deg flange is 0.36; 0.3 is
-#: the common simulation default (docs/nonlinear.md).
-DEFAULT_MU = 0.3
+# DEFAULT_MU and nadal_limit are the contact package's (one friction default, one Nadal).
 
 #: Width (mm) over which a contact table's jumps are spread (a triangular kernel of this
 #: half-width): the rigid table turns from tread to flange within one 0.01 mm step, a lateral
@@ -72,25 +70,6 @@ class ContactRangeError(ValueError):
 
 class WheelLiftError(ValueError):
     """A wheel's vertical load fell to zero or below (wheel lift)."""
-
-
-def nadal_limit(flange_angle_rad, mu):
-    """Nadal's flange-climb limit ``(tan d - mu) / (1 + mu tan d)``.
-
-    Parameters
-    ----------
-    flange_angle_rad : float or array_like
-        Largest contact angle of the flange (rad).
-    mu : float
-        Friction coefficient at the flange (-).
-
-    Returns
-    -------
-    float or numpy.ndarray
-        The limit of ``Y/Q`` (-).
-    """
-    t = np.tan(flange_angle_rad)
-    return (t - mu) / (1.0 + mu * t)
 
 
 def contact_table(spec, r0_m: float, *, y_max_mm: float = 15.0) -> ContactTable:
